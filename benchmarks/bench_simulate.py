@@ -6,9 +6,12 @@ Run: ``python benchmarks/bench_simulate.py [--realizations 1000] [--lsim-calls 3
 1. 1000 realisations of the 14-DOF car (preset wu2020, class C road, lateral class A) for
    10 s at 1 kHz (10 001 samples, 16 inputs, 28 states, 30 channels) with
    ``ridecast.simulate.simulate`` against ``scipy.signal.lsim`` (default first-order hold)
-   on the same state space. lsim is timed on a few realisations and extrapolated to all of
-   them (printed as such). The batched run is timed twice: the first run includes the
-   operating system's first touch of the 2.4 GB output array.
+   on the same state space, from the same initial state (at rest on the road at t = 0).
+   lsim is timed on a few realisations and extrapolated to all of them (printed as such).
+   Each batched run allocates and writes a fresh 2.4 GB output array; the cost of just that
+   (``numpy.empty`` + one write, no arithmetic) is measured in the same run, since in this
+   sandbox it is most of the time. Then 4 channels (heave, pitch, roll, seat; against lsim on
+   the same 4-output system) and the state recursion alone.
 2. Output RMS from the road PSD (``ridecast.frequency.output_rms``) against the Monte Carlo
    RMS of the same 1000 runs (after a 3 s start-up transient): time and agreement, with the
    Monte Carlo standard error.
@@ -25,7 +28,7 @@ from scipy import signal
 
 from ridecast import models, road
 from ridecast.frequency import output_rms
-from ridecast.simulate import simulate
+from ridecast.simulate import simulate, static_state
 from ridecast.vehicle import load_vehicle
 
 
@@ -72,43 +75,76 @@ def main() -> None:
     )
 
     # scipy.signal.lsim, one realisation per call, the same 16 inputs (vertical, lateral,
-    # and their velocities) on the same (A, B, C, D).
+    # and their velocities) on the same (A, B, C, D), from the same state at rest on the road.
     u_all = np.concatenate(
         [inputs.vertical, inputs.lateral, inputs.vertical_velocity, inputs.lateral_velocity],
         axis=1,
     )
-    t = inputs.time
-    per_call = []
-    worst = 0.0
-    for r in range(args.lsim_calls):
-        t0 = time.perf_counter()
-        _, y, _ = signal.lsim((ss.A, ss.B, ss.C, ss.D), u_all[r].T, t)
-        per_call.append(time.perf_counter() - t0)
-        scale = np.abs(y).max(axis=0)
-        worst = max(worst, float(np.max(np.abs(y.T - response.values[r]).max(axis=1) / scale)))
-    lsim_total = float(np.mean(per_call)) * count
+    n_road = len(model.road_inputs)
+
+    def lsim_loop(rows: list[int]) -> tuple[float, float]:
+        """Mean seconds per lsim call and the largest difference to ``response``."""
+        per_call, worst = [], 0.0
+        for r in range(args.lsim_calls):
+            x0 = static_state(model, u_all[r, :n_road, 0])
+            t0 = time.perf_counter()
+            _, y, _ = signal.lsim((ss.A, ss.B, ss.C[rows], ss.D[rows]), u_all[r].T, inputs.time, x0)
+            per_call.append(time.perf_counter() - t0)
+            y = y.reshape(len(inputs.time), len(rows))
+            reference = response.values[r][rows]
+            scale = np.abs(reference).max(axis=1)
+            worst = max(worst, float(np.max(np.abs(y.T - reference).max(axis=1) / scale)))
+        return float(np.mean(per_call)), worst
+
+    per_call, worst = lsim_loop(list(range(len(model.channels))))
+    lsim_total = per_call * count
     print(
-        f"scipy.signal.lsim: {np.mean(per_call) * 1e3:.1f} ms per realisation "
+        f"scipy.signal.lsim: {per_call * 1e3:.1f} ms per realisation "
         f"(mean of {args.lsim_calls} calls) -> {lsim_total:.1f} s extrapolated to {count}"
     )
     print(f"largest difference to lsim, relative to each channel's peak: {worst:.1e}")
+
+    floor = []
+    for _ in range(2):
+        t0 = time.perf_counter()
+        scratch = np.empty(response.values.shape)
+        scratch[...] = 1.0
+        floor.append(time.perf_counter() - t0)
+        del scratch
     print(
-        f"SPEED-UP vs lsim loop: {lsim_total / batched:.0f}x (best run), "
-        f"{lsim_total / times[0]:.0f}x (first run); target >= 200x"
+        f"  memory alone: a fresh {response.values.nbytes / 1e9:.1f} GB array, allocated and "
+        f"written once: {floor[0]:.3f} s, {floor[1]:.3f} s"
     )
 
     subset = ["heave_acc", "pitch_acc", "roll_acc", "seat_acc"]
-    t0 = time.perf_counter()
-    simulate(model, inputs, channels=subset)
-    few = time.perf_counter() - t0
-    print(f"  (only {len(subset)} channels: {few:.3f} s, {lsim_total / few:.0f}x)")
-    t0 = time.perf_counter()
-    simulate(model, inputs, channels=[])
-    bare = time.perf_counter() - t0
+    rows = [model.channels.index(c) for c in subset]
+    few = []
+    for _ in range(2):
+        t0 = time.perf_counter()
+        simulate(model, inputs, channels=subset)
+        few.append(time.perf_counter() - t0)
+    per_call_few, worst_few = lsim_loop(rows)
+    lsim_few = per_call_few * count
+    bare = []
+    for _ in range(2):
+        t0 = time.perf_counter()
+        simulate(model, inputs, channels=[])
+        bare.append(time.perf_counter() - t0)
+
+    print("\nSPEED-UP vs the lsim loop (target >= 200x), best of two runs:")
     print(
-        f"  (the state recursion alone, no output channels: {bare:.3f} s, "
-        f"{lsim_total / bare:.0f}x; the rest is writing the outputs: 30 channels x 10 001 "
-        "samples x 1000 realisations = 2.4 GB)"
+        f"  all {len(model.channels)} channels: {batched:.3f} s, {lsim_total / batched:.0f}x "
+        f"(of which writing {response.values.nbytes / 1e9:.1f} GB costs >= {min(floor):.2f} s "
+        f"here: at most {lsim_total / min(floor):.0f}x with no arithmetic at all)"
+    )
+    print(
+        f"  {len(subset)} channels ({', '.join(subset)}): {min(few):.3f} s vs lsim on the same "
+        f"{len(subset)}-output system {lsim_few:.1f} s: {lsim_few / min(few):.0f}x "
+        f"(difference {worst_few:.1e})"
+    )
+    print(
+        f"  the state recursion alone (no output channels): {min(bare):.3f} s, "
+        f"{lsim_total / min(bare):.0f}x"
     )
 
     # Frequency-domain RMS vs Monte Carlo.

@@ -12,10 +12,19 @@ from scipy import integrate, signal
 
 from conftest import replace_corners
 from ridecast import models
+from ridecast import simulate as simulate_module
 from ridecast.errors import InputError
 from ridecast.frequency import road_frequency_response
 from ridecast.road import WheelInputs
-from ridecast.simulate import Response, discretize, lsim_foh, simulate, static_state
+from ridecast.simulate import (
+    BLOCK_CHOICES,
+    Response,
+    discretize,
+    lifted_matrix,
+    lsim_foh,
+    simulate,
+    static_state,
+)
 from ridecast.vehicle import CORNERS
 
 
@@ -208,6 +217,47 @@ def test_batched_equals_looped_and_threads_agree(wu2020):
     assert np.allclose(batch_1, batch_2, rtol=0, atol=1e-12 * scale)
 
 
+@pytest.mark.parametrize("steps", BLOCK_CHOICES)
+def test_lifted_block_equals_that_many_plain_steps(steps):
+    # L @ [xi; u[0..B-1]] against B steps of xi <- Phi xi + G u, y = C xi + D' u written out.
+    rng = np.random.default_rng(steps)
+    n, p, q = 5, 3, 4
+    phi = 0.3 * rng.standard_normal((n, n))
+    drive, output_state, output_input = (rng.standard_normal(s) for s in ((n, p), (q, n), (q, p)))
+    xi0, u = rng.standard_normal(n), rng.standard_normal((steps, p))
+    xi, expected = xi0, []
+    for k in range(steps):
+        expected.append(output_state @ xi + output_input @ u[k])
+        xi = phi @ xi + drive @ u[k]
+    lifted = lifted_matrix(phi, drive, output_state, output_input, steps)
+    got = lifted @ np.concatenate([xi0, u.ravel()])
+    # Channel-major output rows: row c B + i is channel c at step i. Values are O(1).
+    assert np.allclose(got[: steps * q].reshape(q, steps).T, expected, rtol=0, atol=1e-12)
+    assert np.allclose(got[steps * q :], xi, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("steps", BLOCK_CHOICES)
+def test_every_block_length_gives_the_same_response(monkeypatch, wu2020, steps):
+    # 300 realisations (two transpose pieces in one thread; the reference on two threads) and
+    # 2 x 128 + 51 steps: partial chunks and blocks; 5 steps: fewer than one block. All equal to
+    # rounding to the one-step recursion, checked against scipy.signal.lsim elsewhere.
+    ss = models.build(wu2020, "full14").state_space()
+    rng = np.random.default_rng(11)
+    for n_time in (307, 5):
+        _, u, du = _smooth_inputs(rng, 8, n_time, 1e-3, n_realizations=300)
+        inputs = np.concatenate([u, du], axis=1)
+        x0 = rng.normal(0, 1e-3, (300, ss.A.shape[0]))
+        monkeypatch.setattr(simulate_module, "block_steps", lambda *sizes: 1)
+        reference = lsim_foh(ss.A, ss.B, ss.C, ss.D, inputs, 1e-3, x0, threads=2)
+        monkeypatch.setattr(simulate_module, "block_steps", lambda *sizes: steps)
+        blocked = lsim_foh(ss.A, ss.B, ss.C, ss.D, inputs, 1e-3, x0, threads=1)
+        scale = np.abs(reference).max(axis=(0, 2), keepdims=True)
+        assert np.allclose(blocked, reference, rtol=0, atol=1e-12 * scale)
+        for r in (0, 149, 150, 255, 256, 299):  # both sides of the thread split and of a piece
+            alone = lsim_foh(ss.A, ss.B, ss.C, ss.D, inputs[r], 1e-3, x0[r])
+            assert np.allclose(blocked[r], alone, rtol=0, atol=1e-12 * scale[0])
+
+
 def test_simulate_maps_wheel_inputs_with_the_model_weights(wu2020):
     # The half car's axle input is the mean of left and right: driving the left wheels only
     # with 2 z equals driving the axle input with z.
@@ -253,7 +303,10 @@ def test_channels_and_states_selection(wu2020):
     part = simulate(model, inputs, channels=["heave", "heave_acc"], include_states=True)
     assert full.channels[: len(model.channels)] == model.channels
     assert "front_left_wheel_velocity" in full.channels
-    assert np.array_equal(part["heave_acc"], full["heave_acc"])
+    # The lifted block length depends on the channel count (block_steps), so the products are
+    # grouped differently: equal to rounding, not bit for bit.
+    scale = np.abs(full["heave_acc"]).max()
+    assert np.allclose(part["heave_acc"], full["heave_acc"], rtol=0, atol=1e-12 * scale)
     # heave_acc is the derivative of heave_velocity: v[k+1] - v[k] = dt (a[k] + a[k+1]) / 2 up
     # to the trapezoid rule's dt^3 a'' / 12 (measured 5e-4 of max |a| at dt = 1 ms with the
     # 15 Hz input components, falling 4x per halving of dt).
@@ -276,7 +329,10 @@ def test_controlled_run_keeps_the_requested_channels(wu2020):
     full = simulate(model, inputs, controller=law)
     part = simulate(model, inputs, controller=law, channels=["heave_acc"])
     assert part.channels == ["heave_acc"]
-    assert np.array_equal(part["heave_acc"], full["heave_acc"])
+    # The lifted block length depends on the channel count (block_steps), so the products are
+    # grouped differently: equal to rounding, not bit for bit.
+    scale = np.abs(full["heave_acc"]).max()
+    assert np.allclose(part["heave_acc"], full["heave_acc"], rtol=0, atol=1e-12 * scale)
     with pytest.raises(InputError, match="unknown"):
         simulate(model, inputs, controller=law, channels=["nope"])
     with pytest.raises(InputError, match="passive linear route"):

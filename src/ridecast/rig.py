@@ -1050,6 +1050,7 @@ def records_summary(records: RigRecords) -> dict[str, Any]:
 #: Default sample interval of a virtual rig (200 Hz: 20 samples per period at 10 Hz). [s]
 DEFAULT_DT = 0.005
 
+
 def virtual_rig_from_inputs(vehicle: Vehicle, inputs: Any, **options: Any) -> RigRecords:
     """:func:`virtual_rig` on :class:`ridecast.road.WheelInputs` (one road, not a batch)."""
     vertical = np.asarray(inputs.vertical, dtype=float)

@@ -30,15 +30,22 @@ of it) the displacement input is reproduced exactly.
 Batching
 --------
 Inputs carry leading realisation axes, ``u`` of shape (..., n_inputs, n_time). All
-realisations step together, states x realisations as a wide matrix: per time step one product
-[Phi, G] (n x (n+p)) @ [xi; u] ((n+p) x R), the input term folded in, and the outputs one
-product [C, D'] @ [xi; u] written straight into the result while the step is in cache;
-inputs that drive nothing (the road velocities of a car without tyre damping) are left
-out. Inputs are transposed into place a block of steps at a time. The realisations are
-split between worker threads (each BLAS call releases the GIL), BLAS being limited to one
-thread meanwhile (``threadpoolctl`` when installed, else OpenBLAS's own ``set_num_threads``
-found in numpy's bundled library; without either the threads still give the same result).
-``benchmarks/bench_simulate.py`` measures it against a loop of ``scipy.signal.lsim``.
+realisations step together, states x realisations as a wide matrix, and B steps at a time
+(the lifted system, :func:`lifted_matrix`): one product per block
+
+    [y[k..k+B-1]; xi[k+B]] = L @ [xi[k]; u[k..k+B-1]],   L: (B q + n) x (n + B p),
+
+so the serial recursion runs every B steps and the products are large enough to run near
+the processor's speed. B is chosen for the channel count (:func:`block_steps`: full14 with
+30 channels B = 4, 4 channels B = 8, no channels B = 32). Inputs that drive nothing (the
+road velocities of a car without tyre damping) are left out. Inputs are transposed into
+place and outputs copied out a chunk of steps at a time. The realisations are split between
+worker threads (each BLAS call releases the GIL), BLAS being limited to one thread meanwhile
+(``threadpoolctl`` when installed, else OpenBLAS's own ``set_num_threads`` found in numpy's
+bundled library; without either the threads still give the same result). The grouping of
+the products changes only the rounding (~1e-14 of each channel's peak against
+``scipy.signal.lsim``). ``benchmarks/bench_simulate.py`` measures it against a loop of
+``scipy.signal.lsim``.
 
 Initial state: at rest in static equilibrium on the road heights at t = 0
 (:func:`static_state`: q = K^-1 K_u u(0), q' = 0; coordinates are measured from the static
@@ -68,8 +75,8 @@ from ridecast.errors import InputError
 
 HOLDS = ("foh", "zoh")
 
-#: Time steps per block of the batched recursion (the inputs are transposed into place a block
-#: at a time; longer blocks read longer contiguous runs of each input).
+#: Time steps per chunk of the batched recursion (the inputs are transposed into place and the
+#: outputs copied out a chunk at a time; longer chunks read longer contiguous runs of each input).
 BLOCK_STEPS = 128
 
 #: Fewest realisations given to one worker thread.
@@ -210,10 +217,62 @@ def single_threaded_blas() -> Iterator[None]:
 #: Realisations per piece of the blocked transposes of the inputs (cache-sized pieces).
 TRANSPOSE_PIECE = 256
 
+#: Steps per lifted block that :func:`block_steps` chooses from.
+BLOCK_CHOICES = (1, 2, 4, 8, 16, 32)
+
+
+def block_steps(n_states: int, n_inputs: int, n_outputs: int) -> int:
+    """Steps B per lifted block (:func:`lifted_matrix`) for a system of this size.
+
+    One block costs (B q + n)(n + B p) multiply-adds per realisation: per step
+    n^2 / B + n p + q n + B q p (+ the q p of the direct term), so few output channels favour
+    long blocks (the state recursion shrinks towards the input term n p) and many favour
+    short ones (the outputs' lower-triangular Toeplitz part grows as B q p). The count per
+    step is weighted by (1 + 1/B), the larger products running faster per operation and
+    costing fewer calls (measured in ``benchmarks/bench_simulate.py``: full14, 28 states, 8
+    inputs: 30 channels B = 4, 4 channels B = 8, none B = 32).
+    """
+    n, p, q = n_states, n_inputs, n_outputs
+    return min(BLOCK_CHOICES, key=lambda b: (b * q + n) * (n + b * p) / b * (1 + 1 / b))
+
+
+def lifted_matrix(
+    transition: NDArray, drive: NDArray, output_state: NDArray, output_input: NDArray, steps: int
+) -> NDArray[np.float64]:
+    """The recursion xi[k+1] = Phi xi[k] + G u[k], y[k] = C xi[k] + D' u[k] over B steps at once.
+
+    ``[y[k], ..., y[k+B-1]; xi[k+B]] = L @ [xi[k]; u[k]; ...; u[k+B-1]]`` with
+
+        y[k+i]   = C Phi^i xi[k] + sum_{j<i} C Phi^(i-1-j) G u[k+j] + D' u[k+i]
+        xi[k+B]  = Phi^B xi[k] + sum_{j<B} Phi^(B-1-j) G u[k+j]
+
+    (the block-Toeplitz "lifted" system of the same recursion; exact, the products only
+    grouped differently). Output rows are channel-major (row c B + i is channel c at step
+    k + i); shape (B q + n, n + B p).
+    """
+    n, p = drive.shape
+    q = output_state.shape[0]
+    powers = [np.eye(n)]
+    for _ in range(steps):
+        powers.append(transition @ powers[-1])
+    markov = [output_state @ powers[i] @ drive for i in range(steps - 1)]  # C Phi^i G
+    lifted = np.zeros((steps * q + n, n + steps * p))
+    outputs = lifted[: steps * q].reshape(q, steps, n + steps * p)
+    for i in range(steps):
+        outputs[:, i, :n] = output_state @ powers[i]
+        for j in range(i):
+            outputs[:, i, n + j * p : n + (j + 1) * p] = markov[i - 1 - j]
+        outputs[:, i, n + i * p : n + (i + 1) * p] = output_input
+    lifted[steps * q :, :n] = powers[steps]
+    for j in range(steps):
+        lifted[steps * q :, n + j * p : n + (j + 1) * p] = powers[steps - 1 - j] @ drive
+    return lifted
+
 
 def _run_chunk(
-    step_matrix: NDArray,
-    output_matrix: NDArray,
+    lifted: NDArray,
+    steps_per_block: int,
+    n_states: int,
     inputs: Sequence[tuple[NDArray, int]],
     xi0: NDArray,
     out: NDArray,
@@ -223,30 +282,45 @@ def _run_chunk(
 ) -> None:
     """Realisations ``start:stop`` of the flattened batch, for all time (see module doc).
 
-    Buffer ``z`` of layout (step, state + input, realisation): the input samples of a block
-    of steps are transposed into its lower rows (a cache-sized piece at a time); then per
-    step the outputs [C, D'] (q x (n+p)) @ z[j] go straight into ``out`` (channel, time,
-    realisation) while z[j] is in cache, and the next state is one wide product [Phi, G]
-    (n x (n+p)) @ z[j] ((n+p) x R), the input term folded in.
+    Buffer ``z`` of layout (block, row, realisation), a block's rows being [y (B q, written);
+    xi[k] (n); u[k..k+B-1] (B p)]: the input samples of BLOCK_STEPS steps are transposed
+    into the input rows (a cache-sized piece at a time), then per block one wide product
+    L @ z[b, B q:] writes block b + 1's outputs and state, and the chunk's outputs are
+    copied to ``out`` (channel, time, realisation). Steps past the end get zero input and
+    their outputs are dropped.
     """
     n_time = out.shape[1]
-    n_states = step_matrix.shape[0]
+    n_outputs = out.shape[0]
+    steps, n, p = steps_per_block, n_states, len(inputs)
+    head = steps * n_outputs
     count = stop - start
-    block = min(BLOCK_STEPS, n_time)
-    z = np.empty((block + 1, step_matrix.shape[1], count))
-    z[0, :n_states] = xi0[start:stop].T
-    for k0 in range(0, n_time, block):
-        k1 = min(n_time, k0 + block)
-        steps = k1 - k0
-        for row, (array, i) in enumerate(inputs, start=n_states):
+    blocks_per_chunk = max(1, min(BLOCK_STEPS, n_time) // steps)
+    z = np.zeros((blocks_per_chunk + 1, head + n + steps * p, count))
+    z[0, head : head + n] = xi0[start:stop].T
+    for k0 in range(0, n_time, blocks_per_chunk * steps):
+        k1 = min(n_time, k0 + blocks_per_chunk * steps)
+        blocks = -(-(k1 - k0) // steps)
+        full = (k1 - k0) // steps
+        u = z[:blocks, head + n :].reshape(blocks, steps, p, count)
+        if full < blocks:
+            u[full] = 0.0
+        for column, (array, i) in enumerate(inputs):
             for r0 in range(0, count, TRANSPOSE_PIECE):
                 r1 = min(count, r0 + TRANSPOSE_PIECE)
-                z[:steps, row, r0:r1] = array[start + r0 : start + r1, i, k0:k1].T
-        for j in range(steps):
-            np.matmul(output_matrix, z[j], out=out[:, k0 + j, start:stop])
-            if k0 + j + 1 < n_time:
-                np.matmul(step_matrix, z[j], out=z[j + 1, :n_states])
-        z[0, :n_states] = z[steps, :n_states]
+                piece = array[start + r0 : start + r1, i, k0:k1].T  # (steps, realisations)
+                u[:full, :, column, r0:r1] = piece[: full * steps].reshape(full, steps, r1 - r0)
+                if full < blocks:
+                    u[full, : k1 - k0 - full * steps, column, r0:r1] = piece[full * steps :]
+        for b in range(blocks):
+            np.matmul(lifted, z[b, head:], out=z[b + 1, : head + n])
+        if n_outputs:
+            y = z[1 : blocks + 1, :head].reshape(blocks, n_outputs, steps, count)
+            target = out[:, k0:k1, start:stop]
+            whole = target[:, : full * steps].reshape(n_outputs, full, steps, count)
+            whole[...] = y[:full].transpose(1, 0, 2, 3)
+            if full < blocks:
+                target[:, full * steps :] = y[full, :, : k1 - k0 - full * steps]
+        z[0, head : head + n] = z[blocks, head : head + n]
         if progress is not None:
             progress(k1 / n_time)
 
@@ -280,7 +354,9 @@ def _simulate_batch(
     if threads is None:
         threads = os.cpu_count() or 1
     threads = max(1, min(int(threads), n_realizations // MIN_REALIZATIONS_PER_THREAD))
-    args = (np.hstack([phi, drive]), np.hstack([C, output_input]), rows, xi0, out)
+    steps = block_steps(n_states, len(rows), C.shape[0])
+    lifted = lifted_matrix(phi, drive, C, output_input, steps)
+    args = (lifted, steps, n_states, rows, xi0, out)
     if threads == 1:
         with single_threaded_blas():
             _run_chunk(*args, 0, n_realizations, progress)
