@@ -8,9 +8,10 @@ Run: ``python benchmarks/bench_simulate.py [--realizations 1000] [--lsim-calls 3
    ``ridecast.simulate.simulate`` against ``scipy.signal.lsim`` (default first-order hold)
    on the same state space, from the same initial state (at rest on the road at t = 0).
    lsim is timed on a few realisations and extrapolated to all of them (printed as such).
-   Each batched run allocates and writes a fresh 2.4 GB output array; the cost of just that
-   (``numpy.empty`` + one write, no arithmetic) is measured in the same run, since in this
-   sandbox it is most of the time. Then 4 channels (heave, pitch, roll, seat; against lsim on
+   Each batched run allocates and writes a 2.4 GB output array; the cost of just that
+   (``numpy.empty`` + one write, no arithmetic), on fresh memory and on memory the process
+   used before, is measured in the same run, since in a virtual machine it is most of the
+   time. Then 4 channels (heave, pitch, roll, seat; against lsim on
    the same 4-output system) and the state recursion alone.
 2. Output RMS from the road PSD (``ridecast.frequency.output_rms``) against the Monte Carlo
    RMS of the same 1000 runs (after a 3 s start-up transient): time and agreement, with the
@@ -63,15 +64,19 @@ def main() -> None:
     inputs = road.wheel_inputs(profiles, vehicle, speed, duration, dt)
     print(f"road generation + wheel inputs: {time.perf_counter() - t0:.2f} s (not timed below)")
 
+    # The first run writes its 2.4 GB into memory this process never used (the first touch of
+    # fresh memory is slow in a virtual machine); the second, after the first is freed, into
+    # memory the process used before.
     times = []
     for _ in range(2):
+        response = None
         t0 = time.perf_counter()
         response = simulate(model, inputs)
         times.append(time.perf_counter() - t0)
     batched = min(times)
     print(
-        f"ridecast simulate, {count} realisations: first run {times[0]:.3f} s, "
-        f"second run {times[1]:.3f} s"
+        f"ridecast simulate, {count} realisations: first run {times[0]:.3f} s (fresh memory), "
+        f"second run {times[1]:.3f} s (memory used before)"
     )
 
     # scipy.signal.lsim, one realisation per call, the same 16 inputs (vertical, lateral,
@@ -112,8 +117,8 @@ def main() -> None:
         floor.append(time.perf_counter() - t0)
         del scratch
     print(
-        f"  memory alone: a fresh {response.values.nbytes / 1e9:.1f} GB array, allocated and "
-        f"written once: {floor[0]:.3f} s, {floor[1]:.3f} s"
+        f"  memory alone: a {response.values.nbytes / 1e9:.1f} GB array allocated and written "
+        f"once, no arithmetic: {floor[0]:.3f} s (fresh memory), {floor[1]:.3f} s (used before)"
     )
 
     subset = ["heave_acc", "pitch_acc", "roll_acc", "seat_acc"]
@@ -133,9 +138,9 @@ def main() -> None:
 
     print("\nSPEED-UP vs the lsim loop (target >= 200x), best of two runs:")
     print(
-        f"  all {len(model.channels)} channels: {batched:.3f} s, {lsim_total / batched:.0f}x "
-        f"(of which writing {response.values.nbytes / 1e9:.1f} GB costs >= {min(floor):.2f} s "
-        f"here: at most {lsim_total / min(floor):.0f}x with no arithmetic at all)"
+        f"  all {len(model.channels)} channels: {batched:.3f} s, {lsim_total / batched:.0f}x; "
+        f"writing the {response.values.nbytes / 1e9:.1f} GB alone allows at most "
+        f"{lsim_total / min(floor):.0f}x"
     )
     print(
         f"  {len(subset)} channels ({', '.join(subset)}): {min(few):.3f} s vs lsim on the same "
