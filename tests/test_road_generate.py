@@ -155,6 +155,21 @@ def test_batch_axis_and_first_realisation():
     assert not np.allclose(batch.left[0], batch.left[1])
 
 
+@pytest.mark.parametrize("method", ["harmonic", "filter"])
+def test_batch_equals_one_realisation_after_another(method):
+    # Realisation r draws after r - 1 from the same generator: a batch of 70 (three synthesis
+    # batches of 32, the last partial) equals 70 single draws from one Generator, every track.
+    options = dict(lateral_class="A", method=method, correlation="independent")
+    batch = iso8608_profiles(
+        "C", 20.0, DX, realizations=70, seed=np.random.default_rng(3), **options
+    )
+    rng = np.random.default_rng(3)
+    for r in range(70):
+        single = iso8608_profile("C", 20.0, DX, seed=rng, **options)
+        for name in ("left", "right", "left_lateral", "right_lateral"):
+            np.testing.assert_array_equal(getattr(batch, name)[r], getattr(single, name))
+
+
 def test_lateral_tracks():
     road = iso8608_profile("C", LONG, DX, seed=12, lateral_class="A")
     gd0, waviness = _fit(road.left_lateral)

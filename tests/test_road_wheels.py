@@ -111,13 +111,15 @@ def test_left_wheels_on_left_track():
 
 
 def test_batched_inputs():
-    batch = iso8608_profiles("C", 100.0, 0.05, realizations=3, seed=4)
+    # 70 realisations: two sampling batches of 64, the second partial.
+    batch = iso8608_profiles("C", 100.0, 0.05, realizations=70, seed=4, lateral_class="A")
     inputs = wheel_inputs(batch, 2.6, 20.0, 4.0, 0.01)
-    assert inputs.vertical.shape == (3, 4, inputs.time.size)
-    assert inputs.n_realizations == 3
-    single = wheel_inputs(batch.realization(1), 2.6, 20.0, 4.0, 0.01)
-    np.testing.assert_array_equal(inputs.vertical[1], single.vertical)
-    np.testing.assert_array_equal(inputs.vertical_velocity[1], single.vertical_velocity)
+    assert inputs.vertical.shape == (70, 4, inputs.time.size)
+    assert inputs.n_realizations == 70
+    for r in (1, 63, 64, 69):
+        single = wheel_inputs(batch.realization(r), 2.6, 20.0, 4.0, 0.01)
+        for name in ("vertical", "vertical_velocity", "lateral", "lateral_velocity"):
+            np.testing.assert_array_equal(getattr(inputs, name)[r], getattr(single, name))
 
 
 def test_profile_too_short_and_bad_arguments():

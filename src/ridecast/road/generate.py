@@ -58,6 +58,7 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 from typing import Literal
 
 import numpy as np
@@ -81,6 +82,9 @@ DEFAULT_TRACK_WIDTH = 1.6
 
 #: The harmonic generator's frequency step is at most band[0] / this.
 MIN_BINS_BELOW_BAND = 8
+
+#: Realisations per batch of the harmonic synthesis (one inverse FFT call per track).
+SYNTHESIS_BATCH = 32
 
 CORRELATIONS = ("isotropic", "full", "independent")
 METHODS = ("harmonic", "filter")
@@ -200,10 +204,11 @@ def harmonic_grid(
 def _synthesise(
     coefficients: NDArray[np.complex128], bins: NDArray[np.int64], n_fft: int, n_points: int
 ) -> NDArray[np.float64]:
-    """sum_k Re(c_k exp(2 pi i k j / n_fft)) for j < n_points, along the last axis."""
+    """sum_k Re(c_k exp(2 pi i k j / n_fft)) for j < n_points, along the last axis (the rows
+    of a batch transformed on all CPUs)."""
     spectrum = np.zeros((*coefficients.shape[:-1], n_fft // 2 + 1), dtype=complex)
     spectrum[..., bins] = coefficients * (n_fft / 2.0)
-    return fft.irfft(spectrum, n=n_fft, axis=-1)[..., :n_points]
+    return fft.irfft(spectrum, n=n_fft, axis=-1, workers=os.cpu_count())[..., :n_points]
 
 
 @functools.lru_cache(maxsize=8)
@@ -226,35 +231,19 @@ def _harmonic_setup(
     return n_fft, bins, amplitude, gamma, mix
 
 
-def _harmonic_pair(
-    rng: np.random.Generator,
-    n_realizations: int,
-    n_points: int,
-    dx: float,
-    band: tuple[float, float],
-    gd0: float,
-    waviness: float,
-    correlation: str,
-    track_width: float,
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    n_fft, bins, amplitude, gamma, mix = _harmonic_setup(
-        n_points, dx, tuple(band), gd0, waviness, correlation, track_width
-    )
-    left = np.empty((n_realizations, bins.size), dtype=complex)
-    right = np.empty_like(left)
-    for r in range(n_realizations):
-        first = np.exp(1j * rng.uniform(0.0, 2.0 * np.pi, bins.size))
-        if correlation == "full":
-            second = first
-        else:
-            other = np.exp(1j * rng.uniform(0.0, 2.0 * np.pi, bins.size))
-            second = gamma * first + mix * other
-        left[r] = amplitude * first
-        right[r] = amplitude * second
-    return (
-        _synthesise(left, bins, n_fft, n_points),
-        _synthesise(right, bins, n_fft, n_points),
-    )
+def _harmonic_coefficients(
+    rng: np.random.Generator, setup: tuple, correlation: str
+) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+    """Complex amplitudes A_k e^{i phi_k} of one realisation's left and right track (random
+    phases; the right track mixes the left's phases with its own by the coherence)."""
+    _, bins, amplitude, gamma, mix = setup
+    first = np.exp(1j * rng.uniform(0.0, 2.0 * np.pi, bins.size))
+    if correlation == "full":
+        second = first
+    else:
+        other = np.exp(1j * rng.uniform(0.0, 2.0 * np.pi, bins.size))
+        second = gamma * first + mix * other
+    return amplitude * first, amplitude * second
 
 
 def _filter_pair(
@@ -453,21 +442,37 @@ def iso8608_profiles(
     if lateral_class is not None or lateral_gd0 is not None:
         lateral_level = resolve_gd0(lateral_class, lateral_gd0)
     rng = _rng(seed)
-    generate = _harmonic_pair if method == "harmonic" else _filter_pair
-
-    pairs = []
-    for _ in range(realizations):
-        one = [generate(rng, 1, n_points, dx, band, level, waviness, correlation, track_width)]
-        if lateral_level is not None:
-            # Lateral roughness: ISO 8608 shape with w = 2 (Wu 2020, Section 3).
-            one.append(
-                generate(rng, 1, n_points, dx, band, lateral_level, 2.0, correlation, track_width)
-            )
-        pairs.append(one)
+    levels = [(level, waviness)]
+    if lateral_level is not None:
+        # Lateral roughness: ISO 8608 shape with w = 2 (Wu 2020, Section 3).
+        levels.append((lateral_level, 2.0))
+    # tracks[2 j], tracks[2 j + 1]: left and right of level j (vertical, then lateral).
+    tracks = np.empty((2 * len(levels), realizations, n_points))
+    if method == "harmonic":
+        setups = [
+            _harmonic_setup(n_points, dx, band, gd0, w, correlation, track_width)
+            for gd0, w in levels
+        ]
+        for r0 in range(0, realizations, SYNTHESIS_BATCH):
+            r1 = min(realizations, r0 + SYNTHESIS_BATCH)
+            coefficients = [
+                np.empty((r1 - r0, setup[1].size), dtype=complex)
+                for setup in setups
+                for _ in (0, 1)
+            ]
+            for r in range(r1 - r0):  # random numbers in realisation order
+                for j, setup in enumerate(setups):
+                    left, right = _harmonic_coefficients(rng, setup, correlation)
+                    coefficients[2 * j][r], coefficients[2 * j + 1][r] = left, right
+            for t, values in enumerate(coefficients):
+                n_fft, bins = setups[t // 2][:2]
+                tracks[t, r0:r1] = _synthesise(values, bins, n_fft, n_points)
+    else:
+        for r in range(realizations):
+            for j, (gd0, w) in enumerate(levels):
+                pair = _filter_pair(rng, 1, n_points, dx, band, gd0, w, correlation, track_width)
+                tracks[2 * j, r], tracks[2 * j + 1, r] = pair[0][0], pair[1][0]
     distance = np.arange(n_points) * dx
-    stacked = [
-        np.concatenate([p[i][j] for p in pairs]) for i in range(len(pairs[0])) for j in (0, 1)
-    ]
     name = road_class.upper() if isinstance(road_class, str) else "custom"
     description = (
         f"ISO 8608 class {name}, G_d(n0) = {level:g} m^3, w = {waviness:g}, "
@@ -480,10 +485,10 @@ def iso8608_profiles(
         description += f"; lateral G_d(n0) = {lateral_level:g} m^3"
     return RoadProfile(
         distance,
-        stacked[0],
-        stacked[1],
-        left_lateral=stacked[2] if lateral_level is not None else None,
-        right_lateral=stacked[3] if lateral_level is not None else None,
+        tracks[0],
+        tracks[1],
+        left_lateral=tracks[2] if lateral_level is not None else None,
+        right_lateral=tracks[3] if lateral_level is not None else None,
         track_width=track_width,
         description=description,
     )

@@ -32,6 +32,9 @@ from ridecast.errors import InputError
 from ridecast.road.profile import RoadProfile
 from ridecast.vehicle import CORNERS
 
+#: Realisations per batch when sampling the tracks at the wheels.
+SAMPLE_BATCH = 64
+
 
 @dataclass(frozen=True, eq=False)
 class WheelInputs:
@@ -118,18 +121,26 @@ def sample_track(
     slope
         dz/ds of the interpolant on the segment holding each position, shape (..., *P). [-]
     """
+    index, offset, width = _segments(distance, position)
+    low = track[..., index]
+    slope = (track[..., index + 1] - low) / width
+    return low + slope * offset, slope
+
+
+def _segments(
+    distance: NDArray[np.float64], position: ArrayLike
+) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]]:
+    """Segment index of each position, its distance from the segment's start and the
+    segment's length [m] (for :func:`sample_track`)."""
+    position = np.asarray(position, dtype=float)
     # A position within 1e-9 of the smallest spacing below a sample counts as on it (and so
     # on the segment to its right): the slope at a sample does not depend on the rounding of
     # s0 + v t - L.
     snap = 1e-9 * float(np.min(np.diff(distance)))
-    index = np.searchsorted(distance, np.asarray(position) + snap, side="right") - 1
+    index = np.searchsorted(distance, position + snap, side="right") - 1
     index = np.clip(index, 0, distance.size - 2)
     start = distance[index]
-    width = distance[index + 1] - start
-    rise = track[..., index + 1] - track[..., index]
-    slope = rise / width
-    value = track[..., index] + slope * (position - start)
-    return value, slope
+    return index, position - start, distance[index + 1] - start
 
 
 def wheel_inputs(
@@ -212,13 +223,27 @@ def wheel_inputs(
     front = np.clip(s0 + speed * time, first, last)
     rear = np.clip(front - wheelbase, first, last)
 
+    segments = {"front": _segments(profile.distance, front)}
+    segments["rear"] = _segments(profile.distance, rear)
+
     def corners_of(left: NDArray, right: NDArray) -> tuple[NDArray, NDArray]:
-        values, slopes = [], []
-        for track, position in ((left, front), (right, front), (left, rear), (right, rear)):
-            value, slope = sample_track(profile.distance, track, position)
-            values.append(value)
-            slopes.append(slope * speed)
-        return np.stack(values, axis=-2), np.stack(slopes, axis=-2)
+        # Realisations a batch at a time: the temporaries stay small enough to be reused.
+        shape = (*left.shape[:-1], 4, time.size)
+        values, velocities = np.empty(shape), np.empty(shape)
+        rows = (left.reshape(-1, left.shape[-1]), right.reshape(-1, right.shape[-1]))
+        value_rows = values.reshape(-1, 4, time.size)
+        velocity_rows = velocities.reshape(-1, 4, time.size)
+        for corner, (side, axle) in enumerate(
+            ((0, "front"), (1, "front"), (0, "rear"), (1, "rear"))
+        ):
+            index, offset, width = segments[axle]
+            for r0 in range(0, rows[side].shape[0], SAMPLE_BATCH):
+                track = rows[side][r0 : r0 + SAMPLE_BATCH]
+                low = track[:, index]
+                slope = (track[:, index + 1] - low) / width
+                value_rows[r0 : r0 + SAMPLE_BATCH, corner] = low + slope * offset
+                velocity_rows[r0 : r0 + SAMPLE_BATCH, corner] = slope * speed
+        return values, velocities
 
     vertical, vertical_velocity = corners_of(profile.left, profile.right)
     lateral = lateral_velocity = None
