@@ -103,6 +103,34 @@ def test_active_laws_on_full_car_use_the_body_point_above_each_wheel(wu2020, nam
             np.testing.assert_allclose(forces[i], expected(corner), rtol=1e-12, atol=1e-12)
 
 
+def test_mixed_corners_realise_each_laws_own_force(wu2020):
+    # Semi-active, active and passive corners in one Feedback: every corner's realised force
+    # is its own law's, from the geometry (travel rate = body point - wheel velocity).
+    model = build(wu2020, "full8")
+    laws = {
+        "front_left": OnOffSkyhook(c_min=300.0, c_max=4000.0, actuator=Actuator(800.0, 50.0)),
+        "front_right": Skyhook(c_sky=2500.0, actuator=Actuator(f_max=700.0)),
+        "rear_left": ContinuousSkyhook(c_sky=2500.0, c_min=300.0, c_max=4000.0),
+    }
+    the_plant = plant(prepare_model("full8", wu2020, laws))
+    fb = feedback(the_plant, laws)
+    x, body, wheel = _velocity_state(model, np.random.default_rng(5))
+    road = np.zeros((2 * the_plant.n_road, x.shape[1]))
+    forces = dict(zip(the_plant.corners, fb.force(x, fb.target(x, road)), strict=True))
+    rate = {c: body[c] - wheel[c] for c in body}
+    on_off = np.where(body["front_left"] * rate["front_left"] > 0, 4000.0, 300.0)
+    expected = {
+        "front_left": limit_force(-on_off * rate["front_left"], 800.0, 50.0),
+        "front_right": np.clip(-2500.0 * body["front_right"], -700.0, 700.0),
+        "rear_left": -laws["rear_left"].coefficient(body["rear_left"], rate["rear_left"])
+        * rate["rear_left"],
+        "rear_right": np.zeros(x.shape[1]),
+    }
+    for corner, force in expected.items():
+        # The same arithmetic up to summation order: 1e-12 relative.
+        np.testing.assert_allclose(forces[corner], force, rtol=1e-12, atol=1e-9, err_msg=corner)
+
+
 def test_semi_active_coefficient_and_force_are_dissipative():
     rng = np.random.default_rng(7)
     body, rate = rng.normal(size=(2, 10000))

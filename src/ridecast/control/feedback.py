@@ -85,8 +85,21 @@ class Feedback:
         limits = np.isfinite(self.f_max[:, 0]) | (self.f_min[:, 0] > 0)
         self._limited = bool(np.any(limits & self._active))
         self._dead_band = bool(np.any(self.f_min > 0))
-        self._any_semi = bool(np.any(self.semi_active))
-        self._semi_groups = [(i, law) for i, law in self.groups if isinstance(law, SemiActiveLaw)]
+        self._has_command = bool(np.any(gain))
+        # Semi-active rows, precomputed for the stepper's many small evaluations; a group of
+        # consecutive actuators is indexed by a slice (a view, not a copy).
+        semi = self.semi_active[:, 0]
+        self._any_semi = bool(np.any(semi))
+        self._all_semi = bool(np.all(semi))
+        self._semi = np.flatnonzero(semi)
+        self._semi_travel_rate = self.plant.travel_rate[semi]
+        self._semi_f_max, self._semi_f_min = self.f_max[semi], self.f_min[semi]
+        self._semi_limited = bool(
+            np.any(np.isfinite(self._semi_f_max)) or np.any(self._semi_f_min > 0)
+        )
+        self._semi_groups = [
+            (_as_slice(i), law) for i, law in self.groups if isinstance(law, SemiActiveLaw)
+        ]
 
     @property
     def lagged(self) -> np.ndarray:
@@ -137,7 +150,10 @@ class Feedback:
     def target(self, x: np.ndarray, road: np.ndarray) -> np.ndarray:
         """What the device is driven towards, (p, n_batch): the limited force command
         (active, [N]) or the damping coefficient command (semi-active, [N s/m])."""
-        out = -(self._command_gain @ x)
+        if self._has_command:
+            out = -(self._command_gain @ x)
+        else:
+            out = np.zeros((self.plant.n_actuators, x.shape[1]))
         if self._has_road_gain:
             out += self._command_road_gain @ road
         if self._limited:
@@ -160,15 +176,17 @@ class Feedback:
         target, or the lag state where lagged)."""
         if not self._any_semi:
             return device
-        semi = self.semi_active[:, 0]
-        forces = device.copy()
-        rate = self.plant.travel_rate[semi] @ x
+        rate = self._semi_travel_rate @ x
         # max(c, 0): a lagged coefficient cannot leave [c_min, c_max] in exact arithmetic;
         # the clip guarantees a dissipative force whatever the rounding.
-        coefficient = np.maximum(device[semi], 0.0)
-        forces[semi] = limit_force(
-            -coefficient * rate, self.f_max[semi], self.f_min[semi], self._dead_band
-        )
+        coefficient = np.maximum(device if self._all_semi else device[self._semi], 0.0)
+        damper = -coefficient * rate
+        if self._semi_limited:
+            damper = limit_force(damper, self._semi_f_max, self._semi_f_min, self._dead_band)
+        if self._all_semi:
+            return damper
+        forces = device.copy()
+        forces[self._semi] = damper
         return forces
 
     def device(self, target: np.ndarray, lag_state: np.ndarray | None) -> np.ndarray:
@@ -176,6 +194,13 @@ class Feedback:
         if lag_state is None:
             return target
         return np.where(self.lagged, lag_state, target)
+
+
+def _as_slice(index: np.ndarray) -> np.ndarray | slice:
+    """``index`` as a slice when it is a run of consecutive integers."""
+    if index.size and np.array_equal(index, np.arange(index[0], index[0] + index.size)):
+        return slice(int(index[0]), int(index[0]) + index.size)
+    return index
 
 
 def feedback(plant: Plant, controller: Controller) -> Feedback:
