@@ -1,18 +1,19 @@
 """Benchmark: batched exact-FOH simulation vs a loop of scipy.signal.lsim; frequency-domain RMS
 vs Monte Carlo.
 
-Run: ``python benchmarks/bench_simulate.py [--realizations 1000] [--lsim-calls 3]``.
+Run: ``python benchmarks/bench_simulate.py [--realizations 1000] [--lsim-calls 5] [--runs 3]``.
 
 1. 1000 realisations of the 14-DOF car (preset wu2020, class C road, lateral class A) for
    10 s at 1 kHz (10 001 samples, 16 inputs, 28 states, 30 channels) with
    ``ridecast.simulate.simulate`` against ``scipy.signal.lsim`` (default first-order hold)
    on the same state space, from the same initial state (at rest on the road at t = 0).
-   lsim is timed on a few realisations and extrapolated to all of them (printed as such).
+   lsim is timed on a few realisations and extrapolated to all of them (printed as such);
+   medians are compared with medians.
    Each batched run allocates and writes a 2.4 GB output array; the cost of just that
    (``numpy.empty`` + one write, no arithmetic), on fresh memory and on memory the process
    used before, is measured in the same run, since in a virtual machine it is most of the
    time. Then 4 channels (heave, pitch, roll, seat; against lsim on
-   the same 4-output system) and the state recursion alone.
+   the same 4-output system, each result checked against lsim's).
 2. Output RMS from the road PSD (``ridecast.frequency.output_rms``) against the Monte Carlo
    RMS of the same 1000 runs (after a 3 s start-up transient): time and agreement, with the
    Monte Carlo standard error.
@@ -36,7 +37,8 @@ from ridecast.vehicle import load_vehicle
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--realizations", type=int, default=1000)
-    parser.add_argument("--lsim-calls", type=int, default=3)
+    parser.add_argument("--lsim-calls", type=int, default=5)
+    parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--duration", type=float, default=10.0)
     args = parser.parse_args()
     count, duration, dt, speed = args.realizations, args.duration, 1e-3, 20.0
@@ -65,49 +67,26 @@ def main() -> None:
     print(f"road generation + wheel inputs: {time.perf_counter() - t0:.2f} s (not timed below)")
 
     # The first run writes its 2.4 GB into memory this process never used (the first touch of
-    # fresh memory is slow in a virtual machine); the second, after the first is freed, into
-    # memory the process used before.
-    times = []
-    for _ in range(2):
+    # fresh memory is slow in a virtual machine); later runs, each after the previous result
+    # is freed, into memory the process used before.
+    subset = ["heave_acc", "pitch_acc", "roll_acc", "seat_acc"]
+    rows = [model.channels.index(c) for c in subset]
+    times, times_few = [], []
+    for _ in range(args.runs):
         response = None
         t0 = time.perf_counter()
         response = simulate(model, inputs)
         times.append(time.perf_counter() - t0)
-    batched = min(times)
+    for _ in range(args.runs):
+        t0 = time.perf_counter()
+        few = simulate(model, inputs, channels=subset)
+        times_few.append(time.perf_counter() - t0)
     print(
-        f"ridecast simulate, {count} realisations: first run {times[0]:.3f} s (fresh memory), "
-        f"second run {times[1]:.3f} s (memory used before)"
+        f"ridecast simulate, {count} realisations, all {len(model.channels)} channels: "
+        + ", ".join(f"{t:.3f}" for t in times)
+        + " s (the first on fresh memory)"
     )
-
-    # scipy.signal.lsim, one realisation per call, the same 16 inputs (vertical, lateral,
-    # and their velocities) on the same (A, B, C, D), from the same state at rest on the road.
-    u_all = np.concatenate(
-        [inputs.vertical, inputs.lateral, inputs.vertical_velocity, inputs.lateral_velocity],
-        axis=1,
-    )
-    n_road = len(model.road_inputs)
-
-    def lsim_loop(rows: list[int]) -> tuple[float, float]:
-        """Mean seconds per lsim call and the largest difference to ``response``."""
-        per_call, worst = [], 0.0
-        for r in range(args.lsim_calls):
-            x0 = static_state(model, u_all[r, :n_road, 0])
-            t0 = time.perf_counter()
-            _, y, _ = signal.lsim((ss.A, ss.B, ss.C[rows], ss.D[rows]), u_all[r].T, inputs.time, x0)
-            per_call.append(time.perf_counter() - t0)
-            y = y.reshape(len(inputs.time), len(rows))
-            reference = response.values[r][rows]
-            scale = np.abs(reference).max(axis=1)
-            worst = max(worst, float(np.max(np.abs(y.T - reference).max(axis=1) / scale)))
-        return float(np.mean(per_call)), worst
-
-    per_call, worst = lsim_loop(list(range(len(model.channels))))
-    lsim_total = per_call * count
-    print(
-        f"scipy.signal.lsim: {per_call * 1e3:.1f} ms per realisation "
-        f"(mean of {args.lsim_calls} calls) -> {lsim_total:.1f} s extrapolated to {count}"
-    )
-    print(f"largest difference to lsim, relative to each channel's peak: {worst:.1e}")
+    print(f"  only {len(subset)} channels: " + ", ".join(f"{t:.3f}" for t in times_few) + " s")
 
     floor = []
     for _ in range(2):
@@ -121,35 +100,56 @@ def main() -> None:
         f"once, no arithmetic: {floor[0]:.3f} s (fresh memory), {floor[1]:.3f} s (used before)"
     )
 
-    subset = ["heave_acc", "pitch_acc", "roll_acc", "seat_acc"]
-    rows = [model.channels.index(c) for c in subset]
-    few = []
-    for _ in range(2):
-        t0 = time.perf_counter()
-        simulate(model, inputs, channels=subset)
-        few.append(time.perf_counter() - t0)
-    per_call_few, worst_few = lsim_loop(rows)
-    lsim_few = per_call_few * count
-    bare = []
-    for _ in range(2):
-        t0 = time.perf_counter()
-        simulate(model, inputs, channels=[])
-        bare.append(time.perf_counter() - t0)
+    # scipy.signal.lsim, one realisation per call, the same 16 inputs (vertical, lateral,
+    # and their velocities) on the same (A, B, C, D), from the same state at rest on the
+    # road; calls with all outputs and with the 4 outputs interleaved (lsim's cost is its
+    # state loop, whatever the outputs).
+    u_all = np.concatenate(
+        [inputs.vertical, inputs.lateral, inputs.vertical_velocity, inputs.lateral_velocity],
+        axis=1,
+    )
+    n_road = len(model.road_inputs)
+    per_call = {"all": [], "few": []}
+    worst = {"all": 0.0, "few": 0.0}
+    for r in range(args.lsim_calls):
+        x0 = static_state(model, u_all[r, :n_road, 0])
+        for key, selection, result in (
+            ("all", list(range(len(model.channels))), response),
+            ("few", rows, few),
+        ):
+            system = (ss.A, ss.B, ss.C[selection], ss.D[selection])
+            t0 = time.perf_counter()
+            _, y, _ = signal.lsim(system, u_all[r].T, inputs.time, x0)
+            per_call[key].append(time.perf_counter() - t0)
+            y = y.reshape(len(inputs.time), len(selection)).T
+            scale = np.abs(y).max(axis=1)
+            difference = np.abs(y - result.values[r]).max(axis=1) / scale
+            worst[key] = max(worst[key], float(difference.max()))
+    lsim_all = float(np.median(per_call["all"])) * count
+    lsim_few = float(np.median(per_call["few"])) * count
+    print(
+        f"scipy.signal.lsim, ms per realisation over {args.lsim_calls} calls (median; range): "
+        f"all outputs {np.median(per_call['all']) * 1e3:.1f} "
+        f"({min(per_call['all']) * 1e3:.0f}-{max(per_call['all']) * 1e3:.0f}), "
+        f"{len(subset)} outputs {np.median(per_call['few']) * 1e3:.1f} "
+        f"({min(per_call['few']) * 1e3:.0f}-{max(per_call['few']) * 1e3:.0f}); "
+        f"x {count} realisations: {lsim_all:.1f} s, {lsim_few:.1f} s"
+    )
+    print(
+        "largest difference to lsim, relative to each channel's peak: "
+        f"all channels {worst['all']:.1e}, {len(subset)} channels {worst['few']:.1e}"
+    )
 
-    print("\nSPEED-UP vs the lsim loop (target >= 200x), best of two runs:")
+    batched, batched_few = float(np.median(times)), float(np.median(times_few))
+    print("\nSPEED-UP vs the lsim loop (target >= 200x), median against median:")
     print(
-        f"  all {len(model.channels)} channels: {batched:.3f} s, {lsim_total / batched:.0f}x; "
-        f"writing the {response.values.nbytes / 1e9:.1f} GB alone allows at most "
-        f"{lsim_total / min(floor):.0f}x"
+        f"  all {len(model.channels)} channels: {batched:.3f} s vs {lsim_all:.1f} s: "
+        f"{lsim_all / batched:.0f}x; writing the {response.values.nbytes / 1e9:.1f} GB alone "
+        f"allows at most {lsim_all / min(floor):.0f}x"
     )
     print(
-        f"  {len(subset)} channels ({', '.join(subset)}): {min(few):.3f} s vs lsim on the same "
-        f"{len(subset)}-output system {lsim_few:.1f} s: {lsim_few / min(few):.0f}x "
-        f"(difference {worst_few:.1e})"
-    )
-    print(
-        f"  the state recursion alone (no output channels): {min(bare):.3f} s, "
-        f"{lsim_total / min(bare):.0f}x"
+        f"  {len(subset)} channels ({', '.join(subset)}): {batched_few:.3f} s vs "
+        f"{lsim_few:.1f} s: {lsim_few / batched_few:.0f}x"
     )
 
     # Frequency-domain RMS vs Monte Carlo.

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import sys
 
 import numpy as np
@@ -19,6 +20,7 @@ from ridecast.road import WheelInputs
 from ridecast.simulate import (
     BLOCK_CHOICES,
     Response,
+    block_steps,
     discretize,
     lifted_matrix,
     lsim_foh,
@@ -258,6 +260,31 @@ def test_every_block_length_gives_the_same_response(monkeypatch, wu2020, steps):
             assert np.allclose(blocked[r], alone, rtol=0, atol=1e-12 * scale[0])
 
 
+def test_block_length_falls_as_channels_are_added():
+    # Few channels favour long blocks, many short ones (block_steps' operation count).
+    lengths = [block_steps(28, 8, q) for q in range(0, 61)]
+    assert lengths[0] == max(BLOCK_CHOICES)
+    assert all(a >= b for a, b in itertools.pairwise(lengths))
+    assert lengths[-1] < lengths[0]
+
+
+def test_free_mode_drifts_as_exactly_as_one_step_per_product():
+    # Two masses joined by a spring and damper, free as a pair, drifting at 1 m/s for 100 s
+    # at 1 kHz: position = t. One step per product (chosen for a free mode) keeps the error at
+    # the rounding of 1e5 steps, 2.5e-10 m; products of Phi^B (B = 4) drift ~1e-7 m.
+    k, c, dt = 1e4, 10.0, 1e-3
+    A = np.zeros((4, 4))
+    A[0, 2] = A[1, 3] = 1.0
+    A[2] = [-k, k, -c, c]
+    A[3] = [k, -k, c, -c]
+    B = np.array([[0.0], [0.0], [1.0], [0.0]])
+    n_time = 100_001
+    y = lsim_foh(A, B, np.eye(4), np.zeros((4, 1)), np.zeros((1, n_time)), dt, [0, 0, 1, 1])
+    t = np.arange(n_time) * dt
+    assert np.abs(y[:2] - t).max() < 5e-9
+    assert np.abs(y[2:] - 1.0).max() < 1e-9
+
+
 def test_simulate_maps_wheel_inputs_with_the_model_weights(wu2020):
     # The half car's axle input is the mean of left and right: driving the left wheels only
     # with 2 z equals driving the axle input with z.
@@ -329,10 +356,7 @@ def test_controlled_run_keeps_the_requested_channels(wu2020):
     full = simulate(model, inputs, controller=law)
     part = simulate(model, inputs, controller=law, channels=["heave_acc"])
     assert part.channels == ["heave_acc"]
-    # The lifted block length depends on the channel count (block_steps), so the products are
-    # grouped differently: equal to rounding, not bit for bit.
-    scale = np.abs(full["heave_acc"]).max()
-    assert np.allclose(part["heave_acc"], full["heave_acc"], rtol=0, atol=1e-12 * scale)
+    assert np.array_equal(part["heave_acc"], full["heave_acc"])  # rows picked afterwards
     with pytest.raises(InputError, match="unknown"):
         simulate(model, inputs, controller=law, channels=["nope"])
     with pytest.raises(InputError, match="passive linear route"):
@@ -392,6 +416,12 @@ def test_bad_inputs_raise_input_error(wu2020):
         lsim_foh([[-1.0]], [[1.0]], [[1.0]], [[0.0]], np.zeros((1, 5)), -1.0)
     with pytest.raises(InputError, match="u: shape"):
         lsim_foh([[-1.0]], [[1.0]], [[1.0]], [[0.0]], np.zeros((2, 5)), 1e-3)
+    vertical = np.zeros((2, 4, 10))
+    vertical[1, 2, 7] = np.nan
+    with pytest.raises(InputError, match="realisation 1, corner rear_left, sample 7"):
+        simulate(models.build(wu2020, "full8"), WheelInputs(t, vertical, np.zeros((2, 4, 10))))
+    with pytest.raises(InputError, match="unstable"):  # x' = x: e^t overflows at t ~ 710 s
+        lsim_foh([[1.0]], [[1.0]], [[1.0]], [[0.0]], np.ones((1, 2000)), 1.0)
 
 
 def test_netcdf_without_xarray_is_a_clear_error(monkeypatch, tmp_path):

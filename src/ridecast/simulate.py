@@ -214,11 +214,19 @@ def single_threaded_blas() -> Iterator[None]:
 # The batched recursion
 
 
+class NonFiniteResponse(InputError):
+    """The state of the recursion is no longer finite (a non-finite input, or an unstable
+    system whose response overflowed)."""
+
+
 #: Realisations per piece of the blocked transposes of the inputs (cache-sized pieces).
 TRANSPOSE_PIECE = 256
 
 #: Steps per lifted block that :func:`block_steps` chooses from.
 BLOCK_CHOICES = (1, 2, 4, 8, 16, 32)
+
+#: |lambda(Phi) - 1| below this marks a free (undamped, unsprung) mode: B = 1.
+FREE_MODE = 1e-9
 
 
 def block_steps(n_states: int, n_inputs: int, n_outputs: int) -> int:
@@ -229,8 +237,15 @@ def block_steps(n_states: int, n_inputs: int, n_outputs: int) -> int:
     long blocks (the state recursion shrinks towards the input term n p) and many favour
     short ones (the outputs' lower-triangular Toeplitz part grows as B q p). The count per
     step is weighted by (1 + 1/B), the larger products running faster per operation and
-    costing fewer calls (measured in ``benchmarks/bench_simulate.py``: full14, 28 states, 8
-    inputs: 30 channels B = 4, 4 channels B = 8, none B = 32).
+    costing fewer calls (full14, 28 states, 8 inputs, 1000 realisations on this project's
+    2-core machine: the fastest were B = 4 for 30 channels, B = 8 for 4, B = 32 for none;
+    the weighting is a heuristic fitted there).
+
+    A system with a free (rigid-body) mode, an eigenvalue of Phi within :data:`FREE_MODE`
+    of 1, is stepped one step per product instead (in :func:`lsim_foh`): powers of Phi formed
+    by products lose the exact balance e^{A h} keeps on such a mode, and the free drift's
+    error then grows as t^3 (two free masses at 1 m/s for 1000 s at 1 kHz: 1.5e-4 m with
+    B = 4, 1e-8 m with B = 1).
     """
     n, p, q = n_states, n_inputs, n_outputs
     return min(BLOCK_CHOICES, key=lambda b: (b * q + n) * (n + b * p) / b * (1 + 1 / b))
@@ -286,8 +301,8 @@ def _run_chunk(
     xi[k] (n); u[k..k+B-1] (B p)]: the input samples of BLOCK_STEPS steps are transposed
     into the input rows (a cache-sized piece at a time), then per block one wide product
     L @ z[b, B q:] writes block b + 1's outputs and state, and the chunk's outputs are
-    copied to ``out`` (channel, time, realisation). Steps past the end get zero input and
-    their outputs are dropped.
+    copied to ``out`` (channel, time, realisation). The outputs of steps past the end are
+    dropped.
     """
     n_time = out.shape[1]
     n_outputs = out.shape[0]
@@ -301,9 +316,9 @@ def _run_chunk(
         k1 = min(n_time, k0 + blocks_per_chunk * steps)
         blocks = -(-(k1 - k0) // steps)
         full = (k1 - k0) // steps
+        # Steps past the end of the last block keep the previous chunk's inputs (or zeros):
+        # they reach only outputs that are dropped (each output depends on earlier inputs).
         u = z[:blocks, head + n :].reshape(blocks, steps, p, count)
-        if full < blocks:
-            u[full] = 0.0
         for column, (array, i) in enumerate(inputs):
             for r0 in range(0, count, TRANSPOSE_PIECE):
                 r1 = min(count, r0 + TRANSPOSE_PIECE)
@@ -311,8 +326,15 @@ def _run_chunk(
                 u[:full, :, column, r0:r1] = piece[: full * steps].reshape(full, steps, r1 - r0)
                 if full < blocks:
                     u[full, : k1 - k0 - full * steps, column, r0:r1] = piece[full * steps :]
-        for b in range(blocks):
-            np.matmul(lifted, z[b, head:], out=z[b + 1, : head + n])
+        with np.errstate(over="ignore", invalid="ignore"):  # checked just below
+            for b in range(blocks):
+                np.matmul(lifted, z[b, head:], out=z[b + 1, : head + n])
+        if not np.isfinite(z[blocks, head : head + n]).all():
+            # Every input in use reaches the state within a block (NaN * 0 is NaN).
+            raise NonFiniteResponse(
+                f"the response is not finite by sample {k1 - 1}: an input is not finite, or "
+                "the system is unstable and its response left the floating-point range"
+            )
         if n_outputs:
             y = z[1 : blocks + 1, :head].reshape(blocks, n_outputs, steps, count)
             target = out[:, k0:k1, start:stop]
@@ -355,6 +377,8 @@ def _simulate_batch(
         threads = os.cpu_count() or 1
     threads = max(1, min(int(threads), n_realizations // MIN_REALIZATIONS_PER_THREAD))
     steps = block_steps(n_states, len(rows), C.shape[0])
+    if np.any(np.abs(np.linalg.eigvals(phi) - 1.0) < FREE_MODE):
+        steps = 1  # a free mode: one step per product (see block_steps)
     lifted = lifted_matrix(phi, drive, C, output_input, steps)
     args = (lifted, steps, n_states, rows, xi0, out)
     if threads == 1:
@@ -857,7 +881,23 @@ def simulate(
             )
         x_start = np.broadcast_to(x_start, (n_realizations, n_states))
     disc = discretize(ss.A, b, dt, hold)
-    values = _simulate_batch(disc, c_all, d_all, inputs, x_start, threads, progress)
+    try:
+        values = _simulate_batch(disc, c_all, d_all, inputs, x_start, threads, progress)
+    except NonFiniteResponse:
+        # Found here, not checked beforehand: a pass over every input costs more than the
+        # recursion's own check of its state.
+        for name, value in zip(fields, inputs, strict=True):
+            bad = np.argwhere(~np.isfinite(value))
+            if bad.size:
+                from ridecast.vehicle import CORNERS
+
+                realization, corner, sample = bad[0]
+                raise InputError(
+                    f"wheel_inputs.{name}: value {value[realization, corner, sample]!r} at "
+                    f"realisation {realization}, corner {CORNERS[corner]}, sample {sample} "
+                    "is not finite"
+                ) from None
+        raise
     attrs = {
         "model": getattr(model, "name", ""),
         "vehicle": getattr(getattr(model, "vehicle", None), "name", ""),
