@@ -44,8 +44,10 @@ worker threads (each BLAS call releases the GIL), BLAS being limited to one thre
 (``threadpoolctl`` when installed, else OpenBLAS's own ``set_num_threads`` found in numpy's
 bundled library; without either the threads still give the same result). The grouping of
 the products changes only the rounding (~1e-14 of each channel's peak against
-``scipy.signal.lsim``). ``benchmarks/bench_simulate.py`` measures it against a loop of
-``scipy.signal.lsim``.
+``scipy.signal.lsim``; a system with a free mode is stepped with B = 1, see
+:func:`block_steps`). A state that stops being finite (a NaN input, an unstable system)
+raises :class:`NonFiniteResponse`, an :class:`~ridecast.errors.InputError`.
+``benchmarks/bench_simulate.py`` measures it against a loop of ``scipy.signal.lsim``.
 
 Initial state: at rest in static equilibrium on the road heights at t = 0
 (:func:`static_state`: q = K^-1 K_u u(0), q' = 0; coordinates are measured from the static
@@ -242,10 +244,10 @@ def block_steps(n_states: int, n_inputs: int, n_outputs: int) -> int:
     the weighting is a heuristic fitted there).
 
     A system with a free (rigid-body) mode, an eigenvalue of Phi within :data:`FREE_MODE`
-    of 1, is stepped one step per product instead (in :func:`lsim_foh`): powers of Phi formed
-    by products lose the exact balance e^{A h} keeps on such a mode, and the free drift's
-    error then grows as t^3 (two free masses at 1 m/s for 1000 s at 1 kHz: 1.5e-4 m with
-    B = 4, 1e-8 m with B = 1).
+    of 1, is stepped one step per product instead (by :func:`lsim_foh` and :func:`simulate`):
+    powers of Phi formed by products lose the exact balance e^{A h} keeps on such a mode,
+    and the free drift's error then grows as t^3 (two free masses at 1 m/s for 1000 s at
+    1 kHz: 1.5e-4 m with B = 4, 1e-8 m with B = 1).
     """
     n, p, q = n_states, n_inputs, n_outputs
     return min(BLOCK_CHOICES, key=lambda b: (b * q + n) * (n + b * p) / b * (1 + 1 / b))
