@@ -9,6 +9,9 @@ ridecast's harmonic generator (one inverse FFT per track) against
    Python loop over points with L/(2 dx) harmonics each; its cost grows as L^2, so it is
    timed on short roads and scaled to 10 km, two tracks.
 
+3. Monte Carlo roads: 1000 short two-track roads with lateral tracks in one batched call
+   against a loop of one-road calls, and their wheel inputs.
+
 Run: ``python benchmarks/bench_road.py``. Prints times and ratios measured in this run.
 """
 
@@ -18,7 +21,7 @@ import time
 
 import numpy as np
 
-from ridecast.road import iso8608_profile, isotropic_coherence
+from ridecast.road import iso8608_profile, iso8608_profiles, isotropic_coherence, wheel_inputs
 from ridecast.road.generate import DEFAULT_BAND, harmonic_grid
 
 LENGTH = 10_000.0
@@ -82,6 +85,8 @@ def main() -> None:
         f"scaled linearly)   ratio {naive / fast:,.0f}x"
     )
 
+    monte_carlo()
+
     try:
         from roadprofile import RoadProfile as Other
     except ImportError:
@@ -99,6 +104,29 @@ def main() -> None:
         f"{times[0]:.2f} s, {lengths[1]:g} m: {times[1]:.2f} s, growth L^{exponent:.1f}; scaled "
         f"as L^2)   ratio {scaled / fast:,.0f}x"
     )
+
+
+def monte_carlo(count: int = 1000, looped: int = 50) -> None:
+    """Monte Carlo roads: ``count`` short two-track roads with lateral tracks (the 10 s at
+    20 m/s of bench_simulate, 2 cm spacing) in one batched call against a loop of one-road
+    calls (timed on ``looped`` roads, scaled linearly), and their wheel inputs at 1 kHz."""
+    length, dx = 202.62, 0.02
+    options = dict(track_width=TRACK_WIDTH, lateral_class="A")
+    batched, batch = best_of(
+        lambda: iso8608_profiles("C", length, dx, realizations=count, seed=3, **options), 1
+    )
+    rng = np.random.default_rng(3)
+    start = time.perf_counter()
+    singles = [iso8608_profile("C", length, dx, seed=rng, **options) for _ in range(looped)]
+    loop = (time.perf_counter() - start) * count / looped
+    same = all(np.array_equal(batch.left[r], singles[r].left) for r in range(looped))
+    print(
+        f"\n{count} roads of {length:g} m at {dx:g} m, two tracks + lateral: one batched call "
+        f"{batched:.2f} s; a loop of one-road calls {loop:.1f} s (timed {looped}, scaled) "
+        f"ratio {loop / batched:.1f}x; same roads: {same}"
+    )
+    wheels, _ = best_of(lambda: wheel_inputs(batch, 2.6, 20.0, 10.0, 1e-3), 1)
+    print(f"  their wheel inputs, 10 s at 1 kHz (4 x 4 x {count} x 10 001 samples): {wheels:.2f} s")
 
 
 if __name__ == "__main__":
