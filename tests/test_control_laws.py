@@ -131,6 +131,27 @@ def test_mixed_corners_realise_each_laws_own_force(wu2020):
         np.testing.assert_allclose(forces[corner], force, rtol=1e-12, atol=1e-9, err_msg=corner)
 
 
+@pytest.mark.parametrize(
+    "actuator", [Actuator(), Actuator(f_max=600.0), Actuator(f_min=80.0)], ids=str
+)
+def test_semi_active_dampers_everywhere_realise_the_limited_damper_force(wu2020, actuator):
+    # On/off dampers at every corner: F = limit(-c v_r) with the saturation or the dead band
+    # alone; a device value below zero (only rounding could make one) gives no force.
+    law = OnOffSkyhook(c_min=300.0, c_max=4000.0, actuator=actuator)
+    the_plant = plant(prepare_model("full8", wu2020, law))
+    fb = feedback(the_plant, law)
+    x, body, wheel = _velocity_state(build(wu2020, "full8"), np.random.default_rng(6))
+    road = np.zeros((2 * the_plant.n_road, x.shape[1]))
+    forces = fb.force(x, fb.target(x, road))
+    f_max, f_min = actuator.f_max or np.inf, actuator.f_min or 0.0
+    for i, corner in enumerate(the_plant.corners):
+        rate = body[corner] - wheel[corner]
+        c = np.where(body[corner] * rate > 0, 4000.0, 300.0)
+        expected = limit_force(-c * rate, np.full(c.shape, f_max), np.full(c.shape, f_min))
+        np.testing.assert_allclose(forces[i], expected, rtol=1e-12, atol=1e-9, err_msg=corner)
+    assert np.all(fb.force(x, -np.ones_like(forces)) == 0.0)
+
+
 def test_semi_active_coefficient_and_force_are_dissipative():
     rng = np.random.default_rng(7)
     body, rate = rng.normal(size=(2, 10000))

@@ -170,6 +170,37 @@ def test_batch_equals_one_realisation_after_another(method):
             np.testing.assert_array_equal(getattr(batch, name)[r], getattr(single, name))
 
 
+@pytest.mark.parametrize(
+    "method, correlation, expected",
+    [
+        ("harmonic", "isotropic", (0.0025542866176320755, 0.018179359834035715,
+                                   -0.0023742032883423796, 0.0009682179139230857)),
+        ("harmonic", "full", (0.04686887236042605, 0.015637168806165603,
+                              -0.0009237070889466558, 0.0008511364936132659)),
+        ("harmonic", "independent", (0.0025542866176320755, -0.01207483415964206,
+                                     -0.0023742032883423796, 0.0002458637929607419)),
+        ("filter", "independent", (-0.019782656698700333, 0.018666930448062617,
+                                   -0.005456600997934687, 0.003282057958766069)),
+    ],
+)  # fmt: skip
+def test_same_seed_gives_the_same_road_as_before(method, correlation, expected):
+    # Reproducibility across versions: heights recorded with ridecast at commit 58a3de2 for
+    # seed 11 (any change of the random-number order, e.g. lateral before vertical or right
+    # before left, changes them completely); 1e-12 relative allows for other platforms' FFT
+    # and libm rounding.
+    road = iso8608_profiles(
+        "C", 20.0, DX, realizations=3, seed=11, lateral_class="A", correlation=correlation,
+        method=method,
+    )  # fmt: skip
+    got = (
+        road.left[2, 100],
+        road.right[2, 200],
+        road.left_lateral[1, 50],
+        road.right_lateral[2, 300],
+    )
+    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=0)
+
+
 def test_lateral_tracks():
     road = iso8608_profile("C", LONG, DX, seed=12, lateral_class="A")
     gd0, waviness = _fit(road.left_lateral)

@@ -85,7 +85,6 @@ class Feedback:
         limits = np.isfinite(self.f_max[:, 0]) | (self.f_min[:, 0] > 0)
         self._limited = bool(np.any(limits & self._active))
         self._dead_band = bool(np.any(self.f_min > 0))
-        self._has_command = bool(np.any(gain))
         # Semi-active rows, precomputed for the stepper's many small evaluations; a group of
         # consecutive actuators is indexed by a slice (a view, not a copy).
         semi = self.semi_active[:, 0]
@@ -150,10 +149,7 @@ class Feedback:
     def target(self, x: np.ndarray, road: np.ndarray) -> np.ndarray:
         """What the device is driven towards, (p, n_batch): the limited force command
         (active, [N]) or the damping coefficient command (semi-active, [N s/m])."""
-        if self._has_command:
-            out = -(self._command_gain @ x)
-        else:
-            out = np.zeros((self.plant.n_actuators, x.shape[1]))
+        out = -(self._command_gain @ x)
         if self._has_road_gain:
             out += self._command_road_gain @ road
         if self._limited:

@@ -83,8 +83,10 @@ DEFAULT_TRACK_WIDTH = 1.6
 #: The harmonic generator's frequency step is at most band[0] / this.
 MIN_BINS_BELOW_BAND = 8
 
-#: Realisations per batch of the harmonic synthesis (one inverse FFT call per track).
+#: Realisations per batch of the harmonic synthesis (one inverse FFT call per track), and
+#: at most this many synthesis points per batch (long syntheses go fewer at a time).
 SYNTHESIS_BATCH = 32
+SYNTHESIS_POINTS = 2**21
 
 CORRELATIONS = ("isotropic", "full", "independent")
 METHODS = ("harmonic", "filter")
@@ -205,10 +207,18 @@ def _synthesise(
     coefficients: NDArray[np.complex128], bins: NDArray[np.int64], n_fft: int, n_points: int
 ) -> NDArray[np.float64]:
     """sum_k Re(c_k exp(2 pi i k j / n_fft)) for j < n_points, along the last axis (the rows
-    of a batch transformed on all CPUs)."""
+    of a batch transformed on all the CPUs the process may use)."""
     spectrum = np.zeros((*coefficients.shape[:-1], n_fft // 2 + 1), dtype=complex)
     spectrum[..., bins] = coefficients * (n_fft / 2.0)
-    return fft.irfft(spectrum, n=n_fft, axis=-1, workers=os.cpu_count())[..., :n_points]
+    return fft.irfft(spectrum, n=n_fft, axis=-1, workers=_cpus())[..., :n_points]
+
+
+def _cpus() -> int:
+    """CPUs this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return os.cpu_count() or 1
 
 
 @functools.lru_cache(maxsize=8)
@@ -246,6 +256,14 @@ def _harmonic_coefficients(
     return amplitude * first, amplitude * second
 
 
+def _check_filter_waviness(waviness: float) -> None:
+    if not math.isclose(waviness, 2.0, rel_tol=0.0, abs_tol=1e-12):
+        raise InputError(
+            f"waviness = {waviness!r}: method='filter' (first-order shaping filter) "
+            "supports w = 2 only; use method='harmonic'"
+        )
+
+
 def _filter_pair(
     rng: np.random.Generator,
     n_realizations: int,
@@ -257,11 +275,6 @@ def _filter_pair(
     correlation: str,
     track_width: float,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    if not math.isclose(waviness, 2.0, rel_tol=0.0, abs_tol=1e-12):
-        raise InputError(
-            f"waviness = {waviness!r}: method='filter' (first-order shaping filter) "
-            "supports w = 2 only; use method='harmonic'"
-        )
     corner = band[0]
     # Isotropic mixing is a (non-causal) linear filter applied in the frequency domain; pad
     # so that its circular wrap-around and the ends' discontinuity are cut away.
@@ -446,15 +459,20 @@ def iso8608_profiles(
     if lateral_level is not None:
         # Lateral roughness: ISO 8608 shape with w = 2 (Wu 2020, Section 3).
         levels.append((lateral_level, 2.0))
+    if method == "harmonic":
+        setups = [  # also checks the band against the sampling (before any allocation)
+            _harmonic_setup(n_points, dx, band, height, w, correlation, track_width)
+            for height, w in levels
+        ]
+    else:
+        _check_filter_waviness(waviness)
     # tracks[2 j], tracks[2 j + 1]: left and right of level j (vertical, then lateral).
     tracks = np.empty((2 * len(levels), realizations, n_points))
     if method == "harmonic":
-        setups = [
-            _harmonic_setup(n_points, dx, band, gd0, w, correlation, track_width)
-            for gd0, w in levels
-        ]
-        for r0 in range(0, realizations, SYNTHESIS_BATCH):
-            r1 = min(realizations, r0 + SYNTHESIS_BATCH)
+        # Batches of realisations per inverse FFT, fewer for long syntheses (memory).
+        batch = max(1, min(SYNTHESIS_BATCH, SYNTHESIS_POINTS // setups[0][0]))
+        for r0 in range(0, realizations, batch):
+            r1 = min(realizations, r0 + batch)
             coefficients = [
                 np.empty((r1 - r0, setup[1].size), dtype=complex)
                 for setup in setups
@@ -469,8 +487,8 @@ def iso8608_profiles(
                 tracks[t, r0:r1] = _synthesise(values, bins, n_fft, n_points)
     else:
         for r in range(realizations):
-            for j, (gd0, w) in enumerate(levels):
-                pair = _filter_pair(rng, 1, n_points, dx, band, gd0, w, correlation, track_width)
+            for j, (height, w) in enumerate(levels):
+                pair = _filter_pair(rng, 1, n_points, dx, band, height, w, correlation, track_width)
                 tracks[2 * j, r], tracks[2 * j + 1, r] = pair[0][0], pair[1][0]
     distance = np.arange(n_points) * dx
     name = road_class.upper() if isinstance(road_class, str) else "custom"

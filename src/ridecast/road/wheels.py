@@ -121,7 +121,14 @@ def sample_track(
     slope
         dz/ds of the interpolant on the segment holding each position, shape (..., *P). [-]
     """
-    index, offset, width = _segments(distance, position)
+    return _interpolate(track, _segments(distance, position))
+
+
+def _interpolate(
+    track: NDArray[np.float64], segments: tuple[NDArray, NDArray, NDArray]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Heights and slopes of ``track`` (..., n_points) on the :func:`_segments` found."""
+    index, offset, width = segments
     low = track[..., index]
     slope = (track[..., index + 1] - low) / width
     return low + slope * offset, slope
@@ -236,12 +243,9 @@ def wheel_inputs(
         for corner, (side, axle) in enumerate(
             ((0, "front"), (1, "front"), (0, "rear"), (1, "rear"))
         ):
-            index, offset, width = segments[axle]
             for r0 in range(0, rows[side].shape[0], SAMPLE_BATCH):
-                track = rows[side][r0 : r0 + SAMPLE_BATCH]
-                low = track[:, index]
-                slope = (track[:, index + 1] - low) / width
-                value_rows[r0 : r0 + SAMPLE_BATCH, corner] = low + slope * offset
+                value, slope = _interpolate(rows[side][r0 : r0 + SAMPLE_BATCH], segments[axle])
+                value_rows[r0 : r0 + SAMPLE_BATCH, corner] = value
                 velocity_rows[r0 : r0 + SAMPLE_BATCH, corner] = slope * speed
         return values, velocities
 
