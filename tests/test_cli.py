@@ -32,6 +32,7 @@ def test_parser_does_not_import_numpy():
         ["compare", "--road", "iso8608:C", "--controllers", "skyhook:c_sky=-1"],
         ["decouple", "--vehicle", "no_such_car"],
         ["rig", "--road", "iso8608:C", "--duration", "0", "--out", "never"],
+        ["rig", "--road", "iso8608:C", "--dt", "0.05", "--out", "never"],  # skips the road
         ["forecast", "no_such_directory"],
         ["case-study", "--speed", "-1", "--no-files"],
     ],

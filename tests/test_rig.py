@@ -319,9 +319,9 @@ def test_cli_writes_a_readable_directory(tmp_path, capsys):
     args = parser.parse_args(["rig", "--road", "iso8608:Z", "--out", str(out)])
     with pytest.raises(InputError):
         args.func(args)
-    args = parser.parse_args(["rig", "--out", str(out)])
-    with pytest.raises(InputError, match="exactly one"):
-        args.func(args)
+    with pytest.raises(SystemExit) as error:  # no road: argparse's own error, exit 2
+        parser.parse_args(["rig", "--out", str(out)])
+    assert error.value.code == 2
     shutil.rmtree(out)
 
 

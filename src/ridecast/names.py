@@ -6,3 +6,7 @@ MODEL_NAMES = ("quarter", "half", "full7", "full8", "full14")
 
 #: The forecasting methods of ``ridecast.forecast.forecast`` (see its module docstring).
 FORECAST_METHODS = ("paper", "paper-pre", "naive", "forces", "assembly")
+
+#: Default sample interval of a virtual rig (200 Hz: 20 samples per period at 10 Hz;
+#: ``ridecast.rig``, ``ridecast rig``). [s]
+RIG_SAMPLE_INTERVAL = 0.005

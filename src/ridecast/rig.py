@@ -69,6 +69,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ridecast.errors import InputError
+from ridecast.names import RIG_SAMPLE_INTERVAL
 from ridecast.simulate import static_state
 from ridecast.vehicle import CORNERS, Vehicle
 
@@ -1047,8 +1048,8 @@ def records_summary(records: RigRecords) -> dict[str, Any]:
 # --------------------------------------------------------------------------------------------
 # Road inputs for a virtual rig
 
-#: Default sample interval of a virtual rig (200 Hz: 20 samples per period at 10 Hz). [s]
-DEFAULT_DT = 0.005
+#: Default sample interval of a virtual rig. [s]
+DEFAULT_DT = RIG_SAMPLE_INTERVAL
 
 
 def virtual_rig_from_inputs(vehicle: Vehicle, inputs: Any, **options: Any) -> RigRecords:

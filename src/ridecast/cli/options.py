@@ -61,26 +61,32 @@ def build_model(args: argparse.Namespace):
     return model
 
 
-def add_road_options(parser: argparse.ArgumentParser) -> None:
-    """The road and run options of ``simulate`` and ``compare``: ``--road`` or
-    ``--road-file``, ``--seed``, ``--lateral-road``, ``--speed``, ``--duration``, ``--dt``,
-    ``--realizations``."""
+def add_road_options(
+    parser: argparse.ArgumentParser, *, dt: float = 0.001, batch: bool = True
+) -> None:
+    """The road and run options of ``simulate``, ``compare`` and ``rig``: ``--road`` or
+    ``--road-file``, ``--seed``, ``--speed``, ``--duration``, ``--dt`` (default ``dt`` [s])
+    and, with ``batch``, ``--lateral-road`` and ``--realizations``."""
     road = parser.add_mutually_exclusive_group(required=True)
     road.add_argument(
         "--road", metavar="iso8608:CLASS", help="random ISO 8608 road, e.g. iso8608:C"
     )
     road.add_argument("--road-file", metavar="CSV", help="road profile file (distance,left,right)")
     parser.add_argument("--seed", type=int, default=None, help="seed of the random road")
-    parser.add_argument(
-        "--lateral-road",
-        metavar="CLASS",
-        default=None,
-        help="ISO 8608 class of the lateral roughness of a random road (full14), e.g. A",
-    )
+    if batch:
+        parser.add_argument(
+            "--lateral-road",
+            metavar="CLASS",
+            default=None,
+            help="ISO 8608 class of the lateral roughness of a random road (full14), e.g. A",
+        )
     parser.add_argument("--speed", type=float, default=20.0, help="forward speed [m/s] (20)")
     parser.add_argument("--duration", type=float, default=10.0, help="record length [s] (10)")
-    parser.add_argument("--dt", type=float, default=0.001, help="time step [s] (0.001)")
-    parser.add_argument("--realizations", type=int, default=1, help="random road realisations (1)")
+    parser.add_argument("--dt", type=float, default=dt, help=f"time step [s] ({dt:g})")
+    if batch:
+        parser.add_argument(
+            "--realizations", type=int, default=1, help="random road realisations (1)"
+        )
 
 
 def check_road_options(args: argparse.Namespace) -> list[str]:
@@ -106,13 +112,14 @@ def check_road_options(args: argparse.Namespace) -> list[str]:
                 f"{args.speed * args.dt:.3g} m per step, more than half the shortest road "
                 f"wavelength ({1 / DEFAULT_BAND[1]:.3g} m); use --dt <= {largest:.3g} s"
             )
-    if args.realizations < 1:
-        problems.append(f"--realizations {args.realizations!r}: must be >= 1")
-    if args.road_file is not None and args.realizations != 1:
+    realizations = getattr(args, "realizations", 1)
+    if realizations < 1:
+        problems.append(f"--realizations {realizations!r}: must be >= 1")
+    if args.road_file is not None and realizations != 1:
         problems.append("--realizations: a road file is one road; use 1")
     if args.road_file is not None and args.seed is not None:
         problems.append("--seed applies to a random road (--road), not --road-file")
-    if args.road_file is not None and args.lateral_road is not None:
+    if args.road_file is not None and getattr(args, "lateral_road", None) is not None:
         problems.append("--lateral-road applies to a random road (--road), not --road-file")
     return problems
 
@@ -130,8 +137,8 @@ def road_inputs(args: argparse.Namespace, vehicle: Any):
         road=args.road,
         road_file=args.road_file,
         seed=args.seed,
-        realizations=args.realizations,
-        lateral_class=args.lateral_road,
+        realizations=getattr(args, "realizations", 1),
+        lateral_class=getattr(args, "lateral_road", None),
     )
 
 

@@ -4,6 +4,14 @@ from __future__ import annotations
 
 import argparse
 
+from ridecast.cli.options import (
+    add_road_options,
+    add_vehicle_option,
+    check_road_options,
+    road_inputs,
+)
+from ridecast.names import RIG_SAMPLE_INTERVAL
+
 DESCRIPTION = """\
 Simulate the four corners of a vehicle as independent quarter cars (sprung mass = the
 equivalent corner mass, Wu 2020 Eqs. 25-28) on the wheel inputs the full vehicle would see at
@@ -19,13 +27,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="virtual quarter-car rig: write the four corners' test records",
         description=DESCRIPTION,
     )
-    p.add_argument("--vehicle", default="wu2020", help="preset name or TOML file (default wu2020)")
-    p.add_argument("--road", metavar="iso8608:CLASS", help="random ISO 8608 road, e.g. iso8608:C")
-    p.add_argument("--seed", type=int, default=None, help="seed of the random road")
-    p.add_argument("--road-file", metavar="CSV", help="road file (distance,left,right)")
-    p.add_argument("--speed", type=float, default=20.0, help="speed [m/s] (default 20)")
-    p.add_argument("--duration", type=float, default=10.0, help="record length [s] (default 10)")
-    p.add_argument("--dt", type=float, default=0.005, help="sample interval [s] (default 0.005)")
+    add_vehicle_option(p)
+    add_road_options(p, dt=RIG_SAMPLE_INTERVAL, batch=False)
     p.add_argument(
         "--controller",
         metavar="SPEC",
@@ -49,26 +52,18 @@ def run(args: argparse.Namespace) -> int:
 
     from ridecast import rig
     from ridecast.errors import InputError
-    from ridecast.road import road_wheel_inputs
     from ridecast.vehicle import CORNERS, load_vehicle
 
-    if args.road_file is not None and args.seed is not None:
-        raise InputError("--seed applies to a random road (--road), not --road-file")
+    problems = check_road_options(args)
+    if problems:
+        raise InputError("\n  ".join(problems))
     vehicle = load_vehicle(args.vehicle)
     controller = None
     if args.controller:
         from ridecast.control import parse_controller
 
         controller = parse_controller(args.controller)
-    inputs = road_wheel_inputs(
-        vehicle,
-        args.speed,
-        args.duration,
-        road=args.road,
-        road_file=args.road_file,
-        seed=args.seed,
-        dt=args.dt,
-    )
+    inputs = road_inputs(args, vehicle)
     source = args.road_file or f"{args.road} seed {args.seed}"
     description = (
         f"virtual rig: {vehicle.name}, road {source}, {args.speed:g} m/s, "
