@@ -263,6 +263,63 @@ def test_paper_car_methods_are_not_exact(paper_car_case):
     assert errors["naive"]["heave_acc"]["relative_rms_error"] > 0.05
 
 
+def test_assembly_takes_the_tyre_from_the_rig_not_the_vehicle_file(paper_car_case):
+    # The rig tested a car with 250 kN/m tyres; the vehicle file says 200 kN/m. The tyre is
+    # identified from the rig's own record (F_t = F_s + m_u a_u against the tyre deflection),
+    # so the assembly still forecasts the car on the rig; with the file's tyre (the previous
+    # behaviour) its heave error was 21 %.
+    vehicle, _, _ = paper_car_case
+    stiff = vehicle.replace(
+        corners={
+            c: dataclasses.replace(spec, tire_stiffness=250e3, tire_damping=50.0)
+            for c, spec in vehicle.corners.items()
+        }
+    )
+    inputs = road_wheel_inputs(vehicle, 20.0, 6.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)
+    records = rig.virtual_rig_from_inputs(stiff, inputs)
+    reference = fc.direct_simulation(records, stiff)
+    result = fc.forecast(records, vehicle, "assembly")
+    for corner, fit in result.details["identified_corners"].items():
+        # Noise-free rig: the spline integrals leave ~1e-5 of the tyre force unexplained.
+        assert fit["tire_stiffness"] == pytest.approx(250e3, rel=1e-3), corner
+        assert fit["tire_damping"] == pytest.approx(50.0, abs=5.0), corner
+        assert fit["tire_source"] == "rig"
+    assert any("tyre stiffness" in w and "rear_right" in w for w in result.details["warnings"])
+    errors = fc.channel_errors(result.channels, reference)
+    assert max(e["relative_rms_error"] for e in errors.values()) < 0.005
+    paper = fc.channel_errors(fc.forecast(records, vehicle, "paper").channels, reference)
+    assert paper["heave_acc"]["relative_rms_error"] > 0.05
+    # A law the rig did not run (a what-if): the loop closes on the car the rig measured.
+    from ridecast.control import parse_controller
+
+    law = parse_controller("skyhook:c_sky=2500")
+    closed = fc.forecast(records, vehicle, "assembly", controller=law)
+    reference = fc.direct_simulation(records, stiff, controller=law)
+    errors = fc.channel_errors(closed.channels, reference)
+    assert max(e["relative_rms_error"] for e in errors.values()) < 0.005
+
+
+def test_identify_tire_survives_noise_and_an_accelerometer_offset(paper_car_case):
+    # 2 % noise on every channel and a 0.05 m/s^2 offset on the sprung accelerometer: the
+    # integrals drift (t^2), the fit band (3-30 Hz) removes the drift. Measured 0.4 %; 2 %
+    # bounds it.
+    vehicle, _, _ = paper_car_case
+    inputs = road_wheel_inputs(vehicle, 20.0, 6.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)
+    noisy = rig.virtual_rig_from_inputs(vehicle, inputs, noise=0.02, seed=3)
+    for corner in CORNERS:
+        record = noisy.corners[corner]
+        spec = vehicle.corners[corner]
+        tire_force = record.force() + spec.unsprung_mass * record.unsprung_acc
+        fit = fc.identify_tire(
+            noisy.time, record.road, record.sprung_acc + 0.05, record.travel, tire_force
+        )
+        assert fit["tire_stiffness"] == pytest.approx(spec.tire_stiffness, rel=0.02), corner
+        assert fit["tire_damping"] < 20.0  # the truth is 0 N s/m
+    short = noisy.time[:20]
+    with pytest.raises(InputError, match="too short"):
+        fc.identify_tire(short, short, short, short + 1.0, short)
+
+
 def test_channel_errors_definitions():
     t = np.linspace(0, 1, 101)
     reference = {"a": np.sin(2 * np.pi * t), "zero": np.zeros(101)}
@@ -317,7 +374,9 @@ def test_active_corners_decouple_exactly_too():
             assert errors[channel]["relative_rms_error"] < 0.01, (method, channel)
     closed = fc.forecast(records, vehicle, "assembly", controller=law)
     errors = fc.channel_errors(closed.channels, reference)
-    assert max(e["relative_rms_error"] for e in errors.values()) < 1e-9
+    # The loop closed on the assembled car: exact up to the tyre identified from the rig
+    # (spline integrals of the sprung acceleration, ~1e-5 of the tyre force): 2.5e-6.
+    assert max(e["relative_rms_error"] for e in errors.values()) < 1e-4
 
 
 def test_cli_json_with_error(tmp_path, paper_car_case, capsys):

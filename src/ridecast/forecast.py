@@ -74,20 +74,24 @@ Methods (:data:`METHODS`)
 ``assembly`` -- the better forecast: the four rig corners are *identified* and assembled
     with the vehicle's real body (mass, inertias, geometry, seat) into the 8-DOF (or 7-DOF)
     full car of :mod:`ridecast.models`, driven by the rig's road columns. Identification per
-    corner: the suspension force F_i (step 2) regressed by least squares on the travel s and
-    its rate s' (``numpy.gradient``): F = -k s - c s'; unsprung mass from ``rig.toml`` (else
-    the vehicle file); tyre from the vehicle file (a rig does not measure the tyre force).
-    For a corner declared active in ``rig.toml`` (``active = true``) the regression cannot
-    separate the passive part from the actuator's force (the law correlates with the travel
-    rate), so the passive k, c come from the vehicle file and the rest of the measured force,
-    F - (-k s - c s') -- the actuator's force on the rig -- is replayed open loop as the
-    corner's actuator force (an approximation: a feedback law would react to the full car's
-    motion, not the quarter car's). When the law is known (``controller=``), the full car is
-    instead simulated in closed loop under it, with the vehicle file's passive corners. For
-    passive linear corners the assembled model is the full vehicle itself, so the forecast is
-    exact up to the identification error (and so is the closed-loop one for a known law):
-    this is what a physically consistent forecast from quarter-car tests can do, given the
-    body's inertias and the tyres.
+    corner (:func:`identify_corner`, :func:`identify_tire`): the suspension force F_i (step
+    2) regressed by least squares on the travel s and its rate s': F = -k s - c s'; the tyre
+    from the tyre force the record implies, F_t = F_i + m_u a_u, regressed on the tyre
+    deflection and its rate; the unsprung mass from ``rig.toml`` (else the vehicle file).
+    A tyre that cannot be identified (a record shorter than 3.3 s, a poor fit) is taken
+    from the vehicle file, with a warning; so is a tyre stiffness that differs from the
+    file's by more than 5 %. For a corner declared active in ``rig.toml`` (``active =
+    true``) the regression cannot separate the passive part from the actuator's force (the
+    law correlates with the travel rate), so its passive k, c come from the vehicle file and
+    the rest of the measured force, F - (-k s - c s') -- the actuator's force on the rig --
+    is replayed open loop as the corner's actuator force (an approximation: a feedback law
+    would react to the full car's motion, not the quarter car's). Given a control law
+    (``controller=``) the assembled car is instead simulated in closed loop under it: the law
+    the active corners ran, or, on a passive rig, a law to forecast (what the car the rig
+    measured would do under it). For passive linear corners the assembled model is the full
+    vehicle itself, so the forecast is exact up to the identification error: this is what a
+    physically consistent forecast from quarter-car tests can do, given the body's mass,
+    inertias and geometry (which every method here needs).
 
 Forecast error (:func:`forecast_error`): each method against a direct simulation of the
 full vehicle (8-DOF with a seat, 7-DOF without) on the same wheel inputs -- the rig's road
@@ -448,40 +452,123 @@ def identify_corner(
     }
 
 
-def _assembly(
-    records: RigRecords, vehicle: Vehicle, controller: Any = None
-) -> tuple[dict[str, NDArray[np.float64]], dict]:
-    import dataclasses
+#: Band [Hz] of the tyre fit (:func:`identify_tire`): it holds the wheel hop of cars (10-15
+#: Hz), where the tyre deflects most, and leaves out the drift of the integrated wheel
+#: acceleration below it and the band edge above; the upper edge is at most 0.3 x the
+#: sample rate.
+TIRE_FIT_BAND = (3.0, 30.0)
 
-    from ridecast.models import full_car
-    from ridecast.rig import road_velocity, simulate_model
+#: Periods of the fit band's lower edge a record must span for the tyre fit (the zero-phase
+#: filter's start and end transients last about one period).
+TIRE_FIT_CYCLES = 10
 
-    if controller is not None:
-        # The law is known: close the loop on the full car with the vehicle file's passive
-        # corners (the rig's force cannot separate the passive part from the actuator's).
-        model = full_car(vehicle, seat=vehicle.seat is not None)
-        road = records.road()
-        outputs = simulate_model(
-            model, records.time, road, road_velocity(records.time, road), controller=controller
+#: Relative RMS residual of the tyre fit above which the vehicle file's tyre is used instead.
+TIRE_FIT_RESIDUAL = 0.2
+
+#: Relative difference between the rig's identified tyre stiffness and the vehicle file's
+#: above which the forecast warns.
+TIRE_MISMATCH_TOLERANCE = 0.05
+
+
+def identify_tire(
+    time: NDArray[np.float64],
+    road: NDArray[np.float64],
+    sprung_acc: NDArray[np.float64],
+    travel: NDArray[np.float64],
+    tire_force: NDArray[np.float64],
+) -> dict[str, float]:
+    """Linear tyre rates from a rig record: F_t = k_t (z_r - z_u) + c_t (z_r' - z_u').
+
+    Parameters
+    ----------
+    time : (n_t,) uniform sample times [s]; road z_r, travel s : (n_t,) [m]; sprung_acc
+        z_s'' : (n_t,) [m/s^2]; tire_force F_t : (n_t,) dynamic force of the tyre on the
+        unsprung mass, z up: F_t = F_s + m_u z_u'' (the unsprung mass's equation of motion). [N]
+
+    Returns
+    -------
+    dict: ``tire_stiffness`` k_t [N/m], ``tire_damping`` c_t [N s/m] (both >= 0) and
+    ``relative_rms_residual`` of the fit in its band.
+
+    The wheel moves as z_u = z_s - s: z_s and z_s' are the second and first integrals of
+    the cubic spline through z_s'' (``scipy.interpolate.CubicSpline``; the body's
+    acceleration lies well below the Nyquist frequency, so this is far more accurate than
+    integrating the wheel's), s' the travel rate of :func:`identify_corner`, and the road
+    velocity the rig's (:func:`ridecast.rig.road_velocity`). The integrals' unknown initial
+    values, an accelerometer's offset and the random walk that integrating its noise makes
+    lie below a few hertz, so both sides of the (linear) relation pass through the same
+    zero-phase band-pass (:data:`TIRE_FIT_BAND`, 2nd-order Butterworth forward and
+    backward), which keeps the relation and removes them; k_t and c_t are the bounded least
+    squares (``scipy.optimize.lsq_linear``). On the virtual rig of the paper's car (200 Hz,
+    10 s, 200 kN/m and no damping) k_t comes out 200.00 kN/m (residual 5e-6) and, with 2 %
+    noise on every channel, within 0.4 %, c_t within 4 N s/m.
+    """
+    from scipy import signal
+    from scipy.interpolate import CubicSpline
+    from scipy.optimize import lsq_linear
+
+    from ridecast.rig import road_velocity
+
+    fs = 1.0 / float(time[1] - time[0])
+    low, high = TIRE_FIT_BAND[0], min(TIRE_FIT_BAND[1], 0.3 * fs)
+    if not high > 2 * low:
+        raise InputError(
+            f"rig record: a sample rate of {fs:g} Hz is too low to identify the tyre (the fit "
+            f"band is {TIRE_FIT_BAND[0]:g}-{TIRE_FIT_BAND[1]:g} Hz)"
         )
-        return _forecast_channels(outputs), {"closed_loop": True, "model": model.name}
+    if time[-1] - time[0] < TIRE_FIT_CYCLES / low:
+        raise InputError(
+            f"rig record: {time[-1] - time[0]:.3g} s is too short to identify the tyre (too few "
+            f"cycles: it needs {TIRE_FIT_CYCLES / low:.3g} s, {TIRE_FIT_CYCLES} periods of the "
+            f"fit band's lower edge {low:g} Hz)"
+        )
+    sections = signal.butter(2, (low, high), "bandpass", fs=fs, output="sos")
+    body = CubicSpline(time, sprung_acc)
+    wheel_velocity = body.antiderivative(1)(time) - _travel_rate(time, travel)
+    wheel_displacement = body.antiderivative(2)(time) - travel
+    design = np.column_stack(
+        [road - wheel_displacement, road_velocity(time, road) - wheel_velocity]
+    )
+    design = signal.sosfiltfilt(sections, design, axis=0)
+    target = signal.sosfiltfilt(sections, tire_force)
+    scale = np.linalg.norm(design, axis=0)
+    if np.any(scale == 0):
+        raise InputError("rig record: no tyre deflection in the fit band; cannot identify it")
+    fit = lsq_linear(design / scale, target, bounds=(0.0, np.inf))
+    k, c = fit.x / scale
+    residual = target - design @ (fit.x / scale)
+    rms_force = float(np.sqrt(np.mean(target**2))) or 1.0
+    return {
+        "tire_stiffness": float(k),
+        "tire_damping": float(c),
+        "relative_rms_residual": float(np.sqrt(np.mean(residual**2))) / rms_force,
+    }
+
+
+def _identified_vehicle(
+    records: RigRecords, vehicle: Vehicle
+) -> tuple[Vehicle, NDArray[np.float64], dict, list[str]]:
+    """The vehicle with the rig's identified corners; the active corners' non-passive
+    force [N] (4, n_t); what was identified per corner; warnings."""
+    import dataclasses
 
     corners = {}
     identified = {}
     residuals = np.zeros((4, records.time.size))
-    problems = []
+    problems, warnings, mismatches = [], [], []
     for index, corner in enumerate(CORNERS):
         record = records.corners[corner]
-        fit = identify_corner(records.time, record.travel, record.force())
-        active = record.active
+        spec = vehicle.corners[corner]
+        force = record.force()
+        fit = identify_corner(records.time, record.travel, force)
         k, c = fit["spring_stiffness"], fit["damping"]
-        if active:
+        if record.active:
             # The regression cannot split an active corner's force into its passive part and
             # the actuator's (the law correlates with the travel rate): take the passive
-            # rates from the vehicle file and replay the rest, the actuator force.
-            k, c = vehicle.corners[corner].spring_stiffness, vehicle.corners[corner].damping
+            # rates from the vehicle file and keep the rest, the actuator force.
+            k, c = spec.spring_stiffness, spec.damping
             rate = _travel_rate(records.time, record.travel)
-            residuals[index] = record.force() + k * record.travel + c * rate
+            residuals[index] = force + k * record.travel + c * rate
         elif not (k > 0 and c >= 0):
             problems.append(
                 f"{corner}: identified spring {k:.4g} N/m, damping {c:.4g} N s/m: not a "
@@ -489,25 +576,76 @@ def _assembly(
                 "suspension_force, or declare the corner active in rig.toml)"
             )
             continue
-        changes = {"spring_stiffness": k, "damping": c}
-        if record.unsprung_mass is not None:
-            changes["unsprung_mass"] = record.unsprung_mass
-        corners[corner] = dataclasses.replace(vehicle.corners[corner], **changes)
+        unsprung_mass = record.unsprung_mass or spec.unsprung_mass
+        tire_force = force + unsprung_mass * record.unsprung_acc
+        try:
+            tire = identify_tire(
+                records.time, record.road, record.sprung_acc, record.travel, tire_force
+            )
+        except InputError as error:
+            tire = {"tire_stiffness": 0.0, "tire_damping": 0.0, "error": str(error)}
+            tire["relative_rms_residual"] = float("nan")
+        changes = {"spring_stiffness": k, "damping": c, "unsprung_mass": unsprung_mass}
+        tire_source = "rig"
+        if tire["tire_stiffness"] > 0 and tire["relative_rms_residual"] < TIRE_FIT_RESIDUAL:
+            changes["tire_stiffness"] = tire["tire_stiffness"]
+            changes["tire_damping"] = tire["tire_damping"]
+            difference = tire["tire_stiffness"] / spec.tire_stiffness - 1
+            if abs(difference) > TIRE_MISMATCH_TOLERANCE:
+                mismatches.append(
+                    f"{corner} {tire['tire_stiffness']:.4g} N/m ({100 * difference:+.1f} %)"
+                )
+        else:
+            tire_source = "vehicle file"
+            reason = tire.get("error") or (
+                f"the tyre fit leaves {tire['relative_rms_residual']:.0%} of the tyre force "
+                "unexplained"
+            )
+            warnings.append(f"{corner}: {reason}; the assembly uses the vehicle file's tyre")
+        corners[corner] = dataclasses.replace(spec, **changes)
         identified[corner] = {
             "spring_stiffness": fit["spring_stiffness"],
             "damping": fit["damping"],
             "relative_rms_residual": fit["relative_rms_residual"],
-            "active": active,
+            "active": record.active,
+            "tire_stiffness": tire["tire_stiffness"],
+            "tire_damping": tire["tire_damping"],
+            "tire_relative_rms_residual": tire["relative_rms_residual"],
+            "tire_source": tire_source,
         }
     if problems:
         raise InputError(problems)
-    assembled = vehicle.replace(corners=corners)
+    if mismatches:
+        warnings.append(
+            "the tyre stiffness identified on the rig differs from the vehicle file's by more "
+            f"than {TIRE_MISMATCH_TOLERANCE:.0%}: {', '.join(mismatches)}; the assembly uses "
+            "the rig's"
+        )
+    return vehicle.replace(corners=corners), residuals, identified, warnings
+
+
+def _assembly(
+    records: RigRecords, vehicle: Vehicle, controller: Any = None
+) -> tuple[dict[str, NDArray[np.float64]], dict]:
+    from ridecast.models import full_car
+    from ridecast.rig import road_velocity, simulate_model
+
+    assembled, residuals, identified, warnings = _identified_vehicle(records, vehicle)
     model = full_car(assembled, seat=assembled.seat is not None)
     road = records.road()
-    outputs = simulate_model(
-        model, records.time, road, road_velocity(records.time, road), actuator_forces=residuals
-    )
-    details = {"identified_corners": identified, "model": model.name, "closed_loop": False}
+    velocity = road_velocity(records.time, road)
+    if controller is None:
+        outputs = simulate_model(model, records.time, road, velocity, actuator_forces=residuals)
+    else:
+        # The law is known: close the loop on the assembled car instead of replaying the
+        # rig's actuator force.
+        outputs = simulate_model(model, records.time, road, velocity, controller=controller)
+    details = {
+        "identified_corners": identified,
+        "model": model.name,
+        "closed_loop": controller is not None,
+        "warnings": warnings,
+    }
     return _forecast_channels(outputs), details
 
 
@@ -523,14 +661,15 @@ def forecast(
         :func:`ridecast.rig.virtual_rig`).
     vehicle
         Body mass, inertias, geometry and seat of the full vehicle (its corners are used
-        only by ``assembly``, for the tyres and any unsprung mass the rig does not give).
+        only by ``assembly``: an active corner's passive rates, and an unsprung mass or a
+        tyre the rig does not give).
     method
         One of :data:`METHODS`.
     controller
-        ``assembly`` only: the control law the rig's active corners ran (a
-        :mod:`ridecast.control` law or {corner: law}). Given, the full car is simulated in
-        closed loop under that law with the vehicle file's passive corners; not given,
-        active corners replay their rig force open loop (module docstring).
+        ``assembly`` only: a control law (a :mod:`ridecast.control` law or {corner: law}):
+        the one the rig's active corners ran, or one to forecast on a passive rig. Given,
+        the assembled car is simulated in closed loop under it; not given, active corners
+        replay their rig force open loop (module docstring).
 
     Returns
     -------
@@ -553,7 +692,8 @@ def forecast(
         channels = _forces(records, vehicle)
     else:
         channels, details = _assembly(records, vehicle, controller)
-    details = {**details, "warnings": consistency_warnings(records, vehicle)}
+    warnings = consistency_warnings(records, vehicle) + details.pop("warnings", [])
+    details = {**details, "warnings": warnings}
     return Forecast(
         method=method, time=np.asarray(records.time), channels=channels, details=details
     )

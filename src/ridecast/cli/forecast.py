@@ -29,8 +29,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--controller",
         metavar="SPEC",
-        help="assembly only: the control law the rig ran (closed-loop forecast); also used by "
-        "the --error reference",
+        help="assembly only: close the loop on the assembled car under this law (the one the "
+        "rig's active corners ran, or one to forecast on a passive rig); also used by the "
+        "--error reference",
     )
     p.add_argument("--resample", action="store_true", help="resample a non-uniform time base")
     p.add_argument("--error", action="store_true", help="compare with a direct simulation")
