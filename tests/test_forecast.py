@@ -414,3 +414,25 @@ def test_consistency_warnings(paper_car_case):
     assert fc.consistency_warnings(records, renamed) == [
         "rig.toml names vehicle 'wu2020'; the forecast is for 'wu2020-copy'"
     ]
+
+
+def test_consistency_warnings_on_the_suspension_force(paper_car_case):
+    # A freely guided sprung mass: F_s = m_s a_s. A flipped sign, or a force 20 % off
+    # (friction, wrong units), is named; the noisy rig (2 % on each, 3 % apart) is not.
+    vehicle, records, _ = paper_car_case
+    record = records.corners["front_left"]
+    flipped = dataclasses.replace(record, suspension_force=-record.suspension_force)
+    scaled = dataclasses.replace(
+        records.corners["rear_right"],
+        suspension_force=0.8 * records.corners["rear_right"].suspension_force,
+    )
+    changed = dataclasses.replace(
+        records, corners={**records.corners, "front_left": flipped, "rear_right": scaled}
+    )
+    warnings = fc.consistency_warnings(changed, vehicle)
+    assert len(warnings) == 2
+    assert warnings[0].startswith("front_left: suspension_force is anti-correlated")
+    assert warnings[1].startswith("rear_right: suspension_force differs") and "20%" in warnings[1]
+    inputs = road_wheel_inputs(vehicle, 20.0, 6.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)
+    noisy = rig.virtual_rig_from_inputs(vehicle, inputs, noise=0.02, seed=1)
+    assert fc.consistency_warnings(noisy, vehicle) == []

@@ -242,6 +242,10 @@ def _check(records: RigRecords, vehicle: Vehicle) -> None:
 #: above which :func:`consistency_warnings` warns.
 MASS_MISMATCH_TOLERANCE = 0.01
 
+#: Relative RMS difference between a measured suspension force and sprung mass x sprung
+#: acceleration above which :func:`consistency_warnings` warns (2 % noise on both gives 3 %).
+FORCE_MISMATCH_TOLERANCE = 0.1
+
 
 def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
     """What in the rig records does not fit the vehicle the forecast is for (empty: fine).
@@ -250,7 +254,11 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
     - a rig sprung mass differs from the vehicle's equivalent corner mass (Wu 2020, Eqs.
       25-28, the lever rule) by more than :data:`MASS_MISMATCH_TOLERANCE`: the rig did not
       test this vehicle's corners, and the forecast mixes two cars (the ``forces`` method,
-      for one, puts the rig's corner forces on this vehicle's body).
+      for one, puts the rig's corner forces on this vehicle's body);
+    - a measured ``suspension_force`` that differs from sprung mass x sprung acceleration
+      (Newton's law for a sprung mass moving freely on its guides) by more than
+      :data:`FORCE_MISMATCH_TOLERANCE` of the latter's RMS, or is anti-correlated with it (a sign
+      flipped: every method would take the force the wrong way round).
     """
     from ridecast.models import corner_masses
 
@@ -272,6 +280,24 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
             f"{expected[worst]:.1f} kg (Wu 2020, Eqs. 25-28): the rig did not test this "
             "vehicle's corners"
         )
+    for corner in CORNERS:
+        record = records.corners[corner]
+        if record.suspension_force is None:
+            continue
+        newton = record.sprung_mass * record.sprung_acc
+        scale = float(np.sqrt(np.mean(newton**2))) or 1.0
+        difference = float(np.sqrt(np.mean((record.suspension_force - newton) ** 2))) / scale
+        if float(np.dot(record.suspension_force, newton)) < 0:
+            warnings.append(
+                f"{corner}: suspension_force is anti-correlated with sprung_mass x sprung_acc: "
+                "is its sign flipped? (z up: the force on the sprung mass)"
+            )
+        elif difference > FORCE_MISMATCH_TOLERANCE:
+            warnings.append(
+                f"{corner}: suspension_force differs from sprung_mass x sprung_acc by "
+                f"{difference:.0%} of the latter's RMS (guide friction, the sprung mass or the "
+                "units?)"
+            )
     return warnings
 
 
