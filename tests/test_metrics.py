@@ -384,3 +384,78 @@ def test_ride_summary_rejects_bad_static_load_naming_the_corner():
     channels = {"front_left_tire_force": np.ones(100)}
     with pytest.raises(InputError, match="static_tire_loads\\['front_left'\\]"):
         metrics.ride_summary(channels, FS, static_tire_loads={"front_left": -1.0})
+
+
+def test_an_offset_is_removed_without_a_start_up_transient():
+    # Gravity left in the record (9.81 m/s^2) under a 0.5 m/s^2 sine at 5 Hz, 60 s (whole
+    # periods): the 0.4 Hz high-pass removes the offset; started from rest it rang through
+    # the first seconds (a_w 0.458 against 0.367, VDV 3.6 against 1.13). Started in the
+    # steady state of the mean, a_w and VDV are the sine's own closed forms; 0.1 % bounds
+    # the filter's warping at 5 Hz (< 0.05 %).
+    t = np.arange(60 * FS) / FS
+    sine = 0.5 * np.sin(2 * np.pi * 5.0 * t)
+    gain = abs(metrics.frequency_weighting("Wk", 5.0))
+    a_w = metrics.weighted_rms(sine + 9.81, FS, "Wk", method="filter")
+    assert a_w == pytest.approx(0.5 * gain / math.sqrt(2), rel=1e-3)
+    vdv = metrics.vdv(sine + 9.81, FS, "Wk", method="filter")
+    assert vdv == pytest.approx(0.5 * gain * (3 * 60.0 / 8) ** 0.25, rel=1e-3)
+    # A record that starts at rest (zero mean) is weighted as before, from rest.
+    from scipy import signal
+
+    rest = signal.sosfilt(metrics.weighting_filter("Wk", FS), sine)
+    mean = np.mean(sine)
+    assert abs(mean) < 1e-12
+    np.testing.assert_allclose(metrics.weight_signal(sine, FS), rest, atol=1e-11)
+
+
+def test_auto_method_takes_the_fft_route_at_low_sample_rates():
+    # At 200 Hz (the rig's sample rate) the digital Wk cannot exist (its 100 Hz band limit
+    # is the Nyquist frequency): "auto" weights the spectrum exactly. Below 500 Hz it does
+    # so too (the bilinear warping costs 25 % at 80 Hz at 256 Hz); from 500 Hz the filter.
+    assert metrics.resolve_method("Wk", 200.0) == "fft"
+    assert metrics.resolve_method("Wk", 499.0) == "fft"
+    assert metrics.resolve_method("Wk", 500.0) == "filter"
+    assert metrics.resolve_method("Wf", 10.0) == "filter"  # Wf's highest frequency: 0.63 Hz
+    assert metrics.resolve_method("Wk", 200.0, "filter") == "filter"
+    with pytest.raises(InputError, match="method"):
+        metrics.resolve_method("Wk", 1000.0, "iir")
+    fs = 200.0
+    t = np.arange(20 * int(fs)) / fs
+    for frequency in (1.0, 5.0, 31.5):
+        sine = np.sin(2 * np.pi * frequency * t)  # whole periods: the FFT route is exact
+        expected = abs(metrics.frequency_weighting("Wk", frequency)) / math.sqrt(2)
+        assert metrics.weighted_rms(sine, fs) == pytest.approx(expected, rel=1e-12)
+    with pytest.raises(InputError, match="method='fft'"):
+        metrics.weighted_rms(sine, fs, method="filter")
+    summary = metrics.ride_summary({"seat_acc": sine}, fs)
+    assert summary["comfort"]["weighting_method"] == "fft"
+
+
+def test_metric_inputs_are_checked():
+    with pytest.raises(InputError, match="numbers"):
+        metrics.rms(["a", "b"])
+    with pytest.raises(InputError, match="complex"):
+        metrics.rms(np.ones(4) * 1j)
+    x = np.ones(1000)
+    with pytest.raises(InputError, match="window: integration time must be a number"):
+        metrics.running_rms(x, FS, None)
+    with pytest.raises(InputError, match="two samples"):
+        metrics.running_rms(x, FS, 1e-6)
+    with pytest.raises(InputError, match="nperseg"):
+        metrics.psd(x, FS, nperseg=True)
+    with pytest.raises(InputError, match="two samples"):
+        metrics.psd(np.ones(1), FS)
+    with pytest.raises(InputError, match="psd:"):
+        metrics.psd(x, FS, window="no-such-window")
+    f = np.linspace(0, 10, 11)
+    with pytest.raises(InputError, match="at_hz"):
+        metrics.psd_at(f, f, [np.nan])
+    with pytest.raises(InputError, match="at_hz"):
+        metrics.psd_at(f, f, [[1.0, 2.0]])
+    with pytest.raises(InputError, match="a_wz"):
+        metrics.vibration_total_value(0.1, 0.1, -0.2)
+    with pytest.raises(InputError, match="multipliers"):
+        metrics.vibration_total_value(0.1, 0.1, 0.2, (1.4, 1.4))
+    channels = {"front_left_tire_force": np.ones(100)}
+    with pytest.raises(InputError, match="'front_lefft' match no"):
+        metrics.ride_summary(channels, FS, static_tire_loads={"front_lefft": 3000.0})

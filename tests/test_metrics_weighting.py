@@ -156,7 +156,7 @@ def test_unknown_weighting_and_bad_frequencies_raise():
         metrics.frequency_weighting("Wz", 1.0)
     with pytest.raises(InputError, match="frequency_hz"):
         metrics.frequency_weighting("Wk", -1.0)
-    with pytest.raises(InputError, match="too low for weighting Wk"):
+    with pytest.raises(InputError, match="too low for a digital filter of weighting Wk"):
         metrics.weighting_filter("Wk", 150.0)
 
 

@@ -23,8 +23,11 @@ bilinear transform with each section pre-warped at its own characteristic freque
 Accuracy of the digital filter (measured by the tests): at fs = 1 kHz its magnitude is within
 1.5 % of the analogue weighting from 0.5 Hz to 80 Hz and within 0.05 % up to 10 Hz (the error
 is the bilinear frequency warping of the roll-off above the transition); it falls as 1/fs^2
-(0.35 % at 2 kHz). ``method="fft"`` in the metric functions applies the analogue weighting
-exactly in the frequency domain instead (treating the record as periodic).
+(0.35 % at 2 kHz). Nearer the Nyquist frequency the warping grows (at 256 Hz, -25 % at
+80 Hz), so below :data:`FILTER_RATE_FACTOR` times the weighting's highest filter frequency
+(500 Hz for Wk, Wd, We, Wc) the metric functions' default ``method="auto"`` applies the
+analogue weighting exactly in the frequency domain instead (``method="fft"``, treating the
+record as periodic); a 200 Hz rig record is weighted that way.
 
 References
 ----------
@@ -54,8 +57,10 @@ from ridecast.errors import InputError
 __all__ = [
     "COMFORT_REACTIONS",
     "COMFORT_SEAT_MULTIPLIERS",
+    "FILTER_RATE_FACTOR",
     "HEALTH_SEAT_MULTIPLIERS",
     "WEIGHTINGS",
+    "WeightingMethod",
     "WeightingParameters",
     "band_psd_table",
     "comfort_reaction",
@@ -67,6 +72,7 @@ __all__ = [
     "peak",
     "psd",
     "psd_at",
+    "resolve_method",
     "ride_summary",
     "rms",
     "running_rms",
@@ -194,9 +200,10 @@ def frequency_weighting(name: str, frequency_hz: ArrayLike) -> NDArray[np.comple
     -------
     ndarray of complex
         H(j 2 pi f) [-] (for ``We``: [(rad/s^2) / (rad/s^2)]), same shape as the input.
-        ``abs()`` gives the weighting factor that ISO 2631-1 Table 3 lists (Wk, Wd, Wf) at
-        the nominal one-third-octave frequencies; the tests check it to 1 % there and to
-        0.1 % against the 4-figure ISO 8041-1 Annex B factors at the exact band centres.
+        ``abs()`` gives the weighting factor that ISO 2631-1 Table 3 lists at the nominal
+        one-third-octave frequencies; the tests check Wk and Wd to 1 % there (but Wd at
+        10 Hz, a misprint in the table) and every weighting to 0.1 % against the 4-figure
+        ISO 8041-1 Annex B factors at the exact band centres.
 
     Examples
     --------
@@ -211,6 +218,17 @@ def frequency_weighting(name: str, frequency_hz: ArrayLike) -> NDArray[np.comple
     for b, a, _ in _analog_sections(name):
         response *= np.polyval(b, s) / np.polyval(a, s)
     return response
+
+
+#: ``method="auto"`` uses the digital filter at sampling frequencies of at least this many
+#: times the weighting's highest filter frequency (there its error at 80 Hz is within 6 %,
+#: 0.5 dB), else the exact FFT route.
+FILTER_RATE_FACTOR = 5.0
+
+
+def _highest_filter_frequency(name: str) -> float:
+    """The highest characteristic frequency of the weighting's sections [Hz]."""
+    return max(w for _, _, w in _analog_sections(name)) / (2 * math.pi)
 
 
 def _check_fs(fs: float) -> float:
@@ -240,7 +258,9 @@ def weighting_filter(name: str, fs: float) -> NDArray[np.float64]:
         Weighting name, see :data:`WEIGHTINGS`.
     fs : float
         Sampling frequency [Hz]. Must exceed twice the highest filter frequency (200 Hz for
-        the 100 Hz band limit of Wk, Wd, ...); use at least 500 Hz for ride signals.
+        the 100 Hz band limit of Wk, Wd, ...). Accuracy at 80 Hz: -1.4 % at 1 kHz, -5.7 % at
+        500 Hz, -25 % at 256 Hz, -50 % at 201 Hz; below ``FILTER_RATE_FACTOR`` x that
+        frequency the metric functions use the exact FFT route instead.
 
     Returns
     -------
@@ -257,11 +277,12 @@ def _weighting_filter_cached(name: str, fs: float) -> NDArray[np.float64]:
     from scipy import signal
 
     sections = _analog_sections(name)
-    f_highest = max(w for _, _, w in sections) / (2 * math.pi)
+    f_highest = _highest_filter_frequency(name)
     if not fs > 2 * f_highest:
         raise InputError(
-            f"fs: sampling frequency {fs} Hz is too low for weighting {name}: it must exceed "
-            f"{2 * f_highest:g} Hz (twice its {f_highest:g} Hz filter frequency)"
+            f"fs: sampling frequency {fs} Hz is too low for a digital filter of weighting "
+            f"{name}: it must exceed {2 * f_highest:g} Hz (twice its {f_highest:g} Hz filter "
+            "frequency); method='fft' (or 'auto') weights the spectrum exactly instead"
         )
     sos = []
     for b, a, w_prewarp in sections:
@@ -277,7 +298,12 @@ def _weighting_filter_cached(name: str, fs: float) -> NDArray[np.float64]:
 
 
 def _as_signal(values: ArrayLike, field: str = "signal") -> NDArray[np.float64]:
-    x = np.asarray(values, dtype=float)
+    if np.iscomplexobj(values):
+        raise InputError(f"{field}: must be real numbers, not complex")
+    try:
+        x = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{field}: must be an array of numbers") from None
     if x.ndim == 0 or x.shape[-1] == 0:
         raise InputError(f"{field}: needs at least one sample on the last (time) axis")
     if not np.all(np.isfinite(x)):
@@ -285,8 +311,21 @@ def _as_signal(values: ArrayLike, field: str = "signal") -> NDArray[np.float64]:
     return x
 
 
+WeightingMethod = Literal["auto", "filter", "fft"]
+
+
+def resolve_method(weighting: str, fs: float, method: WeightingMethod = "auto") -> str:
+    """The weighting route ``method="auto"`` takes at ``fs``: ``"filter"`` or ``"fft"``."""
+    if method == "auto":
+        use_filter = _check_fs(fs) >= FILTER_RATE_FACTOR * _highest_filter_frequency(weighting)
+        return "filter" if use_filter else "fft"
+    if method not in ("filter", "fft"):
+        raise InputError(f"method: must be 'auto', 'filter' or 'fft', got {method!r}")
+    return method
+
+
 def weight_signal(
-    acc: ArrayLike, fs: float, weighting: str = "Wk", *, method: Literal["filter", "fft"] = "filter"
+    acc: ArrayLike, fs: float, weighting: str = "Wk", *, method: WeightingMethod = "auto"
 ) -> NDArray[np.float64]:
     """Frequency-weighted time history a_w(t) (ISO 2631-1:1997, 6.4 and Annex A).
 
@@ -298,11 +337,15 @@ def weight_signal(
         Sampling frequency [Hz].
     weighting : str
         Weighting name (default ``"Wk"``).
-    method : {"filter", "fft"}
-        ``"filter"`` (default): causal digital filter from :func:`weighting_filter`, started
-        from rest — right for signals that start at rest, as simulations do.
+    method : {"auto", "filter", "fft"}
+        ``"filter"``: causal digital filter from :func:`weighting_filter`, started in the
+        steady state of the record's mean: an offset (gravity left in an accelerometer's
+        signal) is removed by the band-limiting high-pass without a start-up transient; an
+        acceleration record of zero mean starts from rest.
         ``"fft"``: multiply the spectrum by the exact analogue weighting; treats the record as
         one period of a periodic signal (exact for periodic records, circular otherwise).
+        ``"auto"`` (default): the filter if ``fs`` is at least :data:`FILTER_RATE_FACTOR`
+        times the weighting's highest filter frequency (500 Hz for Wk), else the FFT.
 
     Returns
     -------
@@ -313,14 +356,19 @@ def weight_signal(
 
     x = _as_signal(acc, "acc")
     fs = _check_fs(fs)
+    method = resolve_method(weighting, fs, method)
     if method == "filter":
-        return signal.sosfilt(weighting_filter(weighting, fs), x, axis=-1)
+        sections = weighting_filter(weighting, fs)
+        # (n_sections, ..., 2): the steady state for a constant input, times the mean.
+        start = signal.sosfilt_zi(sections).reshape(len(sections), *([1] * (x.ndim - 1)), 2)
+        start = start * np.mean(x, axis=-1, keepdims=True)
+        return signal.sosfilt(sections, x, axis=-1, zi=start)[0]
     if method == "fft":
         n = x.shape[-1]
         spectrum = np.fft.rfft(x, axis=-1)
         spectrum *= frequency_weighting(weighting, np.fft.rfftfreq(n, d=1.0 / fs))
         return np.fft.irfft(spectrum, n=n, axis=-1)
-    raise InputError(f"method: must be 'filter' or 'fft', got {method!r}")
+    raise InputError(f"method: must be 'auto', 'filter' or 'fft', got {method!r}")
 
 
 # --------------------------------------------------------------------------- statistics
@@ -384,7 +432,7 @@ def dynamic_load_coefficient(tire_force: ArrayLike, static_load: ArrayLike) -> N
 
 
 def weighted_rms(
-    acc: ArrayLike, fs: float, weighting: str = "Wk", *, method: Literal["filter", "fft"] = "filter"
+    acc: ArrayLike, fs: float, weighting: str = "Wk", *, method: WeightingMethod = "auto"
 ) -> NDArray[np.float64]:
     """Frequency-weighted RMS acceleration a_w (ISO 2631-1:1997, 6.1, Eq. 1).
 
@@ -398,7 +446,7 @@ def weighted_rms(
         Sampling frequency [Hz].
     weighting : str
         Weighting name (default ``"Wk"``, vertical seat).
-    method : {"filter", "fft"}
+    method : {"auto", "filter", "fft"}
         See :func:`weight_signal`.
 
     Returns
@@ -411,7 +459,7 @@ def weighted_rms(
 
 
 def vdv(
-    acc: ArrayLike, fs: float, weighting: str = "Wk", *, method: Literal["filter", "fft"] = "filter"
+    acc: ArrayLike, fs: float, weighting: str = "Wk", *, method: WeightingMethod = "auto"
 ) -> NDArray[np.float64]:
     """Fourth-power vibration dose value (ISO 2631-1:1997, 6.3, fourth power method).
 
@@ -455,8 +503,15 @@ def running_rms(
     """
     x = _as_signal(signal_values)
     fs = _check_fs(fs)
-    if not (math.isfinite(window) and window > 0):
-        raise InputError(f"window: integration time must be > 0 s, got {window}")
+    try:
+        window = float(window)
+    except (TypeError, ValueError):
+        raise InputError(f"window: integration time must be a number [s], got {window!r}") from None
+    if not (math.isfinite(window) and window * fs >= 2):
+        raise InputError(
+            f"window: integration time must span at least two samples ({2 / fs:g} s at {fs:g} "
+            f"Hz), got {window}"
+        )
     squared = x * x
     if averaging == "linear":
         n_window = max(1, round(window * fs))
@@ -489,7 +544,7 @@ def mtvv(
     window: float = 1.0,
     *,
     averaging: Literal["linear", "exponential"] = "linear",
-    method: Literal["filter", "fft"] = "filter",
+    method: WeightingMethod = "auto",
 ) -> NDArray[np.float64]:
     """Maximum transient vibration value MTVV = max_t0 a_w(t0) (ISO 2631-1:1997, 6.3).
 
@@ -593,8 +648,24 @@ def vibration_total_value(
     ndarray
         a_v [m/s^2], broadcast shape of the inputs.
     """
-    kx, ky, kz = (float(k) for k in multipliers)
-    ax, ay, az = (np.asarray(a, dtype=float) for a in (a_wx, a_wy, a_wz))
+    try:
+        kx, ky, kz = (float(k) for k in multipliers)
+    except (TypeError, ValueError):
+        raise InputError(
+            f"multipliers: three numbers (k_x, k_y, k_z) expected, got {multipliers!r}"
+        ) from None
+    if not all(math.isfinite(k) and k >= 0 for k in (kx, ky, kz)):
+        raise InputError(f"multipliers: must be finite and >= 0, got {multipliers!r}")
+    values = []
+    for name, a in (("a_wx", a_wx), ("a_wy", a_wy), ("a_wz", a_wz)):
+        try:
+            value = np.asarray(a, dtype=float)
+        except (TypeError, ValueError):
+            raise InputError(f"{name}: must be numbers [m/s^2], got {a!r}") from None
+        if not np.all(np.isfinite(value)) or np.any(value < 0):
+            raise InputError(f"{name}: weighted RMS values must be finite and >= 0 m/s^2")
+        values.append(value)
+    ax, ay, az = values
     return np.sqrt((kx * ax) ** 2 + (ky * ay) ** 2 + (kz * az) ** 2)
 
 
@@ -647,19 +718,25 @@ def psd(
     n = x.shape[-1]
     if nperseg is None:
         nperseg = _default_nperseg(n, fs)
-    if not (isinstance(nperseg, int | np.integer) and 1 <= nperseg <= n):
-        raise InputError(f"nperseg: must be an integer from 1 to {n}, got {nperseg!r}")
-    frequency, values = signal.welch(
-        x,
-        fs=fs,
-        window=window,
-        nperseg=int(nperseg),
-        noverlap=noverlap,
-        detrend=detrend,
-        return_onesided=True,
-        scaling="density",
-        axis=-1,
-    )
+    if n < 2:
+        raise InputError(f"signal: a PSD needs at least two samples, got {n}")
+    valid = isinstance(nperseg, int | np.integer) and not isinstance(nperseg, bool)
+    if not (valid and 2 <= nperseg <= n):
+        raise InputError(f"nperseg: must be an integer from 2 to {n}, got {nperseg!r}")
+    try:
+        frequency, values = signal.welch(
+            x,
+            fs=fs,
+            window=window,
+            nperseg=int(nperseg),
+            noverlap=noverlap,
+            detrend=detrend,
+            return_onesided=True,
+            scaling="density",
+            axis=-1,
+        )
+    except (TypeError, ValueError) as error:  # window, noverlap, detrend
+        raise InputError(f"psd: {error}") from None
     return frequency, values
 
 
@@ -685,6 +762,8 @@ def psd_at(
     f = np.asarray(psd_frequency, dtype=float)
     values = np.asarray(psd_values, dtype=float)
     at = np.atleast_1d(np.asarray(at_hz, dtype=float))
+    if at.ndim != 1 or not np.all(np.isfinite(at)):
+        raise InputError(f"at_hz: must be finite frequencies in a 1-D list, got {at_hz!r}")
     if f.ndim != 1 or values.shape[-1] != f.size:
         raise InputError("psd_frequency: must be 1-D with the length of psd_values' last axis")
     if np.any(np.diff(f) <= 0):
@@ -759,14 +838,26 @@ def ride_summary(
     -------
     dict
         ``{"metrics": {channel: {"rms", "peak", "std"}},
-        "comfort": {"weighting", "seat_weighted_rms" [m/s^2], "seat_vdv" [m/s^1.75],
-        "seat_mtvv" [m/s^2], "seat_crest_factor" [-], "reaction"} or None without a seat
-        channel, "suspension": {channel: {"travel_rms", "travel_max"}} [m] for ``*_travel``,
+        "comfort": {"weighting", "weighting_method" (:func:`resolve_method`),
+        "seat_weighted_rms" [m/s^2], "seat_vdv" [m/s^1.75], "seat_mtvv" [m/s^2],
+        "seat_crest_factor" [-], "reaction"} or None without a seat channel,
+        "suspension": {channel: {"travel_rms", "travel_max"}} [m] for ``*_travel``,
         "tire": {channel: {"dynamic_load_coefficient"}} [-] for ``*_tire_force`` with a
-        static load}``. Values are floats, or nested lists for batched channels.
+        static load}``. Values are floats, or nested lists for batched channels. The
+        reaction (:func:`comfort_reaction`) is read from the vertical seat a_w alone: ISO
+        2631-1 Annex C applies it to the vibration total value over all axes
+        (:func:`vibration_total_value`), of which this is a lower bound.
     """
     fs = _check_fs(fs)
     data = {name: _as_signal(values, name) for name, values in channels.items()}
+    tire_channels = [name for name in data if name.endswith("_tire_force")]
+    known = set(tire_channels) | {name[: -len("_tire_force")] for name in tire_channels}
+    unknown = sorted(set(static_tire_loads or {}) - known)
+    if unknown:
+        raise InputError(
+            f"static_tire_loads: {', '.join(map(repr, unknown))} match no *_tire_force channel "
+            f"(channels: {', '.join(tire_channels) or 'none'})"
+        )
     summary: dict[str, Any] = {
         "metrics": {
             name: {"rms": _plain(rms(x)), "peak": _plain(peak(x)), "std": _plain(std(x))}
@@ -782,6 +873,7 @@ def ride_summary(
         reactions = np.vectorize(comfort_reaction, otypes=[object])(a_w)
         summary["comfort"] = {
             "weighting": seat_weighting,
+            "weighting_method": resolve_method(seat_weighting, fs),
             "seat_weighted_rms": _plain(a_w),
             "seat_vdv": _plain((np.sum(weighted**4, axis=-1) / fs) ** 0.25),
             "seat_mtvv": _plain(np.max(running_rms(weighted, fs, 1.0), axis=-1))
