@@ -43,10 +43,10 @@ def cs_figures():
 
 def test_quarter_car_frequencies_by_hand(study):
     # The 2-DOF quarter car written out: M = diag(m_s, m_u), K = [[k, -k], [-k, k + k_t]],
-    # C = [[c, -c], [-c, c]]. Table 4 reports |lambda| / (2 pi) of the sprung-mass mode
-    # (ridecast.modal's undamped frequency of the damped system); the undamped
-    # det(K - w^2 M) = 0 frequency is the value the preset's springs were chosen for
-    # (1.3 Hz front, 1.1 Hz rear; the rates are rounded to 100 N/m: within 0.5 %).
+    # C = [[c, -c], [-c, c]]. Table 4 reports the undamped det(K - w^2 M) = 0 frequency of
+    # the sprung-mass mode, the value the preset's springs were chosen for (1.3 Hz front,
+    # 1.1 Hz rear; the rates are rounded to 100 N/m: within 0.5 %), not |lambda| / (2 pi) of
+    # the damped system (1.8 % higher at the front).
     vehicle = load_vehicle("wu2020")
     masses = corner_masses(vehicle)
     for axle, corner, target in (("front", "front_left", 1.3), ("rear", "rear_left", 1.1)):
@@ -61,11 +61,13 @@ def test_quarter_car_frequencies_by_hand(study):
                 [-np.linalg.solve(m, stiffness), -np.linalg.solve(m, damping)],
             ]
         )
-        expected = np.min(np.abs(np.linalg.eigvals(a))) / (2 * np.pi)
+        pole = np.min(np.abs(np.linalg.eigvals(a))) / (2 * np.pi)
+        omega2 = np.sort(np.linalg.eigvals(np.linalg.solve(m, stiffness)).real)
+        expected = np.sqrt(omega2[0]) / (2 * np.pi)
         found = study.tables["table4"]["frequency_hz"][f"{axle}_quarter"]
         assert found == pytest.approx(expected, rel=1e-9)
-        omega2 = np.sort(np.linalg.eigvals(np.linalg.solve(m, stiffness)).real)
-        assert np.sqrt(omega2[0]) / (2 * np.pi) == pytest.approx(target, rel=0.005)
+        assert expected == pytest.approx(target, rel=0.005)
+        assert abs(found / pole - 1) > 0.005  # the two are told apart
 
 
 def test_table_2_is_the_records(study):

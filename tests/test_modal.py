@@ -20,16 +20,17 @@ def test_single_dof_closed_form(wu2020):
     spec = stiff.corners["front_left"]
     body_mode = modes(models.quarter_car(stiff, sprung_mass=300.0))[0]
     k, c, m = spec.spring_stiffness, spec.damping, 300.0
+    assert body_mode.natural_frequency_hz == pytest.approx(np.sqrt(k / m) / (2 * np.pi), rel=1e-6)
     assert body_mode.undamped_frequency_hz == pytest.approx(np.sqrt(k / m) / (2 * np.pi), rel=1e-6)
     assert body_mode.damping_ratio == pytest.approx(c / (2 * np.sqrt(k * m)), rel=1e-6)
     assert body_mode.damped_frequency_hz == pytest.approx(
-        body_mode.undamped_frequency_hz * np.sqrt(1 - body_mode.damping_ratio**2), rel=1e-9
+        body_mode.natural_frequency_hz * np.sqrt(1 - body_mode.damping_ratio**2), rel=1e-9
     )
 
 
 def test_modes_sorted_and_shapes_normalised(wu2020):
     found = modes(models.full8(wu2020))
-    frequencies = [m.undamped_frequency_hz for m in found]
+    frequencies = [m.natural_frequency_hz for m in found]
     assert frequencies == sorted(frequencies)
     for mode in found:
         assert mode.shape[mode.dominant_dof] == pytest.approx(1.0)
@@ -42,6 +43,51 @@ def test_modes_sorted_and_shapes_normalised(wu2020):
         "rear_right_wheel",
     ]
     assert found[3].dominant_dof == "seat"
+
+
+def test_quarter_car_against_its_characteristic_polynomial(wu2020):
+    """2-DOF quarter car, from its own equations rather than the state matrix:
+    det(M s^2 + C s + K) = m_s m_u s^4 + (m_s (c_s + c_t) + m_u c_s) s^3
+    + (m_s (k_s + k_t) + m_u k_s + c_s c_t) s^2 + (c_s k_t + c_t k_s) s + k_s k_t = 0, and
+    undamped: m_s m_u w^4 - (m_s (k_s + k_t) + m_u k_s) w^2 + k_s k_t = 0. The tyre damping
+    is set non-zero so every coefficient is exercised; agreement at round-off (1e-9)."""
+    car = replace_corners(wu2020, tire_damping=300.0)
+    spec = car.corners["front_left"]
+    ms, mu = 341.0, spec.unsprung_mass
+    ks, cs, kt, ct = spec.spring_stiffness, spec.damping, spec.tire_stiffness, spec.tire_damping
+    coefficients = [
+        ms * mu,
+        ms * (cs + ct) + mu * cs,
+        ms * (ks + kt) + mu * ks + cs * ct,
+        cs * kt + ct * ks,
+        ks * kt,
+    ]
+    roots = np.roots(coefficients)
+    roots = roots[roots.imag > 0]
+    roots = roots[np.argsort(np.abs(roots))]
+    found = modes(models.quarter_car(car, sprung_mass=ms))
+    for root, mode in zip(roots, found, strict=True):
+        assert mode.natural_frequency_hz == pytest.approx(abs(root) / (2 * np.pi), rel=1e-9)
+        assert mode.damped_frequency_hz == pytest.approx(root.imag / (2 * np.pi), rel=1e-9)
+        assert mode.damping_ratio == pytest.approx(-root.real / abs(root), rel=1e-9)
+    b = ms * (ks + kt) + mu * ks
+    squares = (b + np.array([-1.0, 1.0]) * np.sqrt(b * b - 4 * ms * mu * ks * kt)) / (2 * ms * mu)
+    undamped = np.sqrt(squares) / (2 * np.pi)
+    assert [m.undamped_frequency_hz for m in found] == pytest.approx(undamped, rel=1e-9)
+    # |lambda| is not the undamped frequency of a coupled damped system: 1.8 % apart here.
+    assert found[0].natural_frequency_hz / found[0].undamped_frequency_hz - 1 > 0.01
+
+
+def test_normal_modes_reject_an_unstable_stiffness(wu2020):
+    from ridecast.errors import InputError
+    from ridecast.modal import normal_modes
+
+    model = models.quarter_car(wu2020)
+    unstable = type(model).__new__(type(model))
+    unstable.__dict__.update(model.__dict__)
+    object.__setattr__(unstable, "stiffness_matrix", -model.stiffness_matrix)
+    with pytest.raises(InputError, match="not positive semi-definite"):
+        normal_modes(unstable)
 
 
 def test_overdamped_mode_reported_with_zeta_one(wu2020):
@@ -62,6 +108,7 @@ def test_modes_json_shape(capsys):
     assert len(document["modes"]) == 8
     for mode in document["modes"]:
         assert set(mode) == {
+            "natural_frequency_hz",
             "undamped_frequency_hz",
             "damped_frequency_hz",
             "damping_ratio",
@@ -69,7 +116,7 @@ def test_modes_json_shape(capsys):
             "shape",
         }
         assert set(mode["shape"]) == set(document["dofs"])
-    frequencies = [m["undamped_frequency_hz"] for m in document["modes"]]
+    frequencies = [m["natural_frequency_hz"] for m in document["modes"]]
     assert frequencies == sorted(frequencies)
 
 

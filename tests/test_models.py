@@ -123,7 +123,7 @@ def _frequencies_and_ratios(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 def _model_frequencies_and_ratios(model) -> tuple[np.ndarray, np.ndarray]:
     found = modes(model)
     return (
-        np.array([m.undamped_frequency_hz for m in found]),
+        np.array([m.natural_frequency_hz for m in found]),
         np.array([m.damping_ratio for m in found]),
     )
 

@@ -100,15 +100,16 @@ def test_presets_listed():
 
 
 def test_wu2020_ride_frequencies_near_paper_table4(wu2020):
-    """The preset's assumed springs put the quarter-car body modes near Table 4's 1.3 / 1.1 Hz
-    (front / rear); 3 % allows for the tyre and damping the ride-rate estimate leaves out."""
+    """The preset's assumed springs put the quarter-car body modes at Table 4's 1.3 / 1.1 Hz
+    (front / rear), undamped; 0.5 % allows for the unsprung mass the ride-rate estimate
+    k_s k_t / (k_s + k_t) = m (2 pi f)^2 leaves out (and the springs' rounding)."""
     from ridecast.modal import modes
     from ridecast.models import quarter_car
 
     front = modes(quarter_car(wu2020, "front_left"))[0].undamped_frequency_hz
     rear = modes(quarter_car(wu2020, "rear_left"))[0].undamped_frequency_hz
-    assert front == pytest.approx(1.3, rel=0.03)
-    assert rear == pytest.approx(1.1, rel=0.03)
+    assert front == pytest.approx(1.3, rel=0.005)
+    assert rear == pytest.approx(1.1, rel=0.005)
 
 
 def test_paper_corner_index_is_a_bijection():

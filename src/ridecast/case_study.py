@@ -373,7 +373,8 @@ def _tables(vehicle: Any, full: dict, rigs: dict, fs: float) -> dict[str, Any]:
             table3[configuration] = dict(zip(frequency.tolist(), values.tolist(), strict=True))
         table3["paper"] = dict(zip([float(f) for f in range(1, 11)], PAPER_TABLE_3, strict=True))
         tables["table3"] = table3
-    # Table 4: natural frequencies and PSD there.
+    # Table 4: undamped natural frequencies (of the normal modes the damped modes pair with)
+    # and the PSD there.
     full_modes = [m for m in modal.modes(full_car(vehicle, seat=vehicle.seat is not None))]
     body_modes = {
         m.dominant_dof: m.undamped_frequency_hz
@@ -383,7 +384,7 @@ def _tables(vehicle: Any, full: dict, rigs: dict, fs: float) -> dict[str, Any]:
     quarter = {}
     for axle, corner in (("front", "front_left"), ("rear", "rear_left")):
         modes = modal.modes(quarter_car(vehicle, corner))
-        quarter[axle] = min(m.undamped_frequency_hz for m in modes)
+        quarter[axle] = min(m.undamped_frequency_hz for m in modes if m.undamped_frequency_hz)
     table4: dict[str, Any] = {
         "frequency_hz": {
             "full_heave_mode": body_modes.get("heave"),
@@ -498,7 +499,7 @@ def format_tables(study: CaseStudy) -> str:
     f4 = t["table4"]["frequency_hz"]
     lines += [
         "",
-        "Table 4 - natural frequencies [Hz] and PSD there [(m/s^2)^2/Hz, (rad/s^2)^2/Hz]",
+        "Table 4 - undamped natural frequencies [Hz] and PSD there [(m/s^2)^2/Hz, (rad/s^2)^2/Hz]",
         f"  full car body modes: heave {f4['full_heave_mode']:.3f}, pitch "
         f"{f4['full_pitch_mode']:.3f}, roll {f4['full_roll_mode']:.3f} Hz (paper: first "
         "1.2 Hz); quarter cars: front "

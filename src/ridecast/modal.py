@@ -1,13 +1,19 @@
 """Modal analysis of linear ride models: natural frequencies, damping ratios, mode shapes.
 
 Damped modes come from the eigenvalues of the state matrix A (``model.state_space()``): each
-complex pair lambda = -zeta w_n +/- j w_n sqrt(1 - zeta^2) gives the undamped natural
-frequency w_n = |lambda|, the damping ratio zeta = -Re(lambda) / |lambda| and the damped
-frequency w_d = |Im(lambda)| (as MATLAB's ``damp`` and python-control's ``damp`` define them).
-A real eigenvalue (an overdamped motion) is reported as its own mode with w_n = |lambda|,
-w_d = 0 and zeta = 1.
+complex pair lambda = -zeta w_n +/- j w_n sqrt(1 - zeta^2) gives the natural frequency
+w_n = |lambda|, the damping ratio zeta = -Re(lambda) / |lambda| and the damped frequency
+w_d = |Im(lambda)| (as MATLAB's ``damp`` and python-control's ``damp`` define them). A real
+eigenvalue (an overdamped root) is reported as its own mode with w_n = |lambda|, w_d = 0 and
+zeta = 1, which marks the root as real; it is not the motion's damping ratio.
 
-Undamped normal modes solve K phi = w^2 M phi (:func:`normal_modes`).
+Undamped normal modes solve K phi = w^2 M phi (:func:`normal_modes`). For one DOF, and for
+proportional damping, |lambda| is the undamped natural frequency; for a coupled, damped
+system it is not (the wu2020 front quarter car: |lambda| / 2 pi = 1.323 Hz, undamped 1.300
+Hz). Each damped mode therefore also carries the frequency of the undamped normal mode it
+pairs with (largest mass-weighted modal assurance criterion, one-to-one:
+``scipy.optimize.linear_sum_assignment``), the frequency a ride engineer calls the mode's
+undamped natural frequency.
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from ridecast.errors import InputError
 from ridecast.models import LinearModel
 
 #: Imaginary parts below this fraction of |lambda| are taken as a real eigenvalue.
@@ -29,18 +36,23 @@ class Mode:
 
     Attributes
     ----------
-    undamped_frequency_hz : w_n / (2 pi). [Hz]
+    natural_frequency_hz : w_n / (2 pi) = |lambda| / (2 pi). [Hz]
     damped_frequency_hz : w_d / (2 pi); 0 for an overdamped (real) mode. [Hz]
     damping_ratio : zeta. [-]
-    dominant_dof : the DOF with the largest share of the mode's kinetic energy.
+    undamped_frequency_hz : frequency of the undamped normal mode (K phi = w^2 M phi) this
+        mode pairs with (module docstring); None for a real root left unpaired. [Hz]
+    dominant_dof : the DOF with the largest share of the mode's kinetic energy (for a
+        symmetric pair, such as the in- and anti-phase wheel hop of one axle, the two shares
+        are near equal and the pick between them is arbitrary: see ``energy_share``).
     shape : DOF -> displacement (real part of the complex shape scaled to 1 at the dominant
         DOF; m for translations, rad for rotations).
     energy_share : DOF -> share of the modal kinetic energy (sums to 1).
     """
 
-    undamped_frequency_hz: float
+    natural_frequency_hz: float
     damped_frequency_hz: float
     damping_ratio: float
+    undamped_frequency_hz: float | None
     dominant_dof: str
     shape: dict[str, float]
     energy_share: dict[str, float]
@@ -48,33 +60,49 @@ class Mode:
     def to_dict(self) -> dict:
         """The mode in the ``ridecast modes --json`` shape."""
         return {
-            "undamped_frequency_hz": self.undamped_frequency_hz,
+            "natural_frequency_hz": self.natural_frequency_hz,
             "damped_frequency_hz": self.damped_frequency_hz,
             "damping_ratio": self.damping_ratio,
+            "undamped_frequency_hz": self.undamped_frequency_hz,
             "dominant_dof": self.dominant_dof,
             "shape": dict(self.shape),
         }
 
 
 def modes(model: LinearModel) -> list[Mode]:
-    """Damped modes of ``model``, sorted by undamped natural frequency."""
+    """Damped modes of ``model``, sorted by natural frequency |lambda| / 2 pi."""
+    from scipy.optimize import linear_sum_assignment
+
     n = model.n_dofs
     eigenvalues, eigenvectors = scipy.linalg.eig(model.state_space().A)
-    out = []
+    roots = []
     for value, vector in zip(eigenvalues, eigenvectors.T, strict=True):
         magnitude = abs(value)
         is_real = abs(value.imag) <= _REAL_TOLERANCE * max(magnitude, 1e-300)
         if not is_real and value.imag < 0:
             continue  # each complex pair once
         shape = vector[:n]
-        if is_real:
-            shape = shape.real
-        out.append(_mode(model, value, shape, is_real))
-    out.sort(key=lambda mode: (mode.undamped_frequency_hz, mode.damping_ratio))
+        roots.append((value, shape.real if is_real else shape, is_real))
+    # Pair each damped mode with an undamped normal mode by the mass-weighted MAC.
+    undamped, normal = normal_modes(model)
+    mass = model.mass_matrix
+    shapes = np.column_stack([shape for _, shape, _ in roots])
+    cross = np.abs(shapes.conj().T @ mass @ normal) ** 2
+    norms = np.real(np.einsum("ij,ik,kj->j", shapes.conj(), mass, shapes))
+    assurance = cross / (norms[:, None] * np.einsum("ij,ik,kj->j", normal, mass, normal))
+    rows, columns = linear_sum_assignment(-assurance)
+    paired = dict(zip(rows.tolist(), undamped[columns].tolist(), strict=True))
+    out = [
+        _mode(model, value, shape, is_real, paired.get(index))
+        for index, (value, shape, is_real) in enumerate(roots)
+    ]
+    out.sort(key=lambda mode: (mode.natural_frequency_hz, mode.damping_ratio))
     return out
 
 
-def _mode(model: LinearModel, value: complex, shape: np.ndarray, is_real: bool) -> Mode:
+def _mode(
+    model: LinearModel, value: complex, shape: np.ndarray, is_real: bool, undamped: float | None
+) -> Mode:
     magnitude = abs(value)
     mass_times_shape = model.mass_matrix @ shape
     energy = np.real(np.conj(shape) * mass_times_shape)
@@ -86,9 +114,10 @@ def _mode(model: LinearModel, value: complex, shape: np.ndarray, is_real: bool) 
     else:
         damped, ratio = abs(value.imag) / (2 * np.pi), -value.real / magnitude
     return Mode(
-        undamped_frequency_hz=float(magnitude / (2 * np.pi)),
+        natural_frequency_hz=float(magnitude / (2 * np.pi)),
         damped_frequency_hz=float(damped),
         damping_ratio=float(ratio),
+        undamped_frequency_hz=undamped,
         dominant_dof=model.dofs[dominant],
         shape={d: float(v) for d, v in zip(model.dofs, normalised, strict=True)},
         energy_share={d: float(v) for d, v in zip(model.dofs, energy_share, strict=True)},
@@ -98,7 +127,14 @@ def _mode(model: LinearModel, value: complex, shape: np.ndarray, is_real: bool) 
 def normal_modes(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
     """Undamped natural frequencies [Hz] (ascending) and mass-normalised shapes (columns).
 
-    Solves K phi = w^2 M phi with ``scipy.linalg.eigh``.
+    Solves K phi = w^2 M phi with ``scipy.linalg.eigh``. Eigenvalues within round-off of 0
+    (a free mode) give 0 Hz; a clearly negative one (K not positive semi-definite: the
+    model would be statically unstable) raises :class:`~ridecast.errors.InputError`.
     """
     eigenvalues, shapes = scipy.linalg.eigh(model.stiffness_matrix, model.mass_matrix)
+    if eigenvalues[0] < -1e-9 * max(abs(eigenvalues[-1]), 1e-300):
+        raise InputError(
+            f"stiffness matrix: not positive semi-definite (eigenvalue {eigenvalues[0]:.4g} "
+            "1/s^2 of K phi = w^2 M phi): the model is statically unstable"
+        )
     return np.sqrt(np.clip(eigenvalues, 0.0, None)) / (2 * np.pi), shapes

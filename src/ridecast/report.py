@@ -309,7 +309,7 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
         parts.append(_table_html(["", *(f"{f} Hz" for f in range(1, 11))], rows))
     f4 = t["table4"]["frequency_hz"]
     parts.append(
-        "<h2>Table 4 - natural frequencies and PSD there</h2><p>PSD in (m/s²)²/Hz; pitch "
+        "<h2>Table 4 - undamped natural frequencies and PSD there</h2><p>PSD in (m/s²)²/Hz; pitch "
         "and roll in (rad/s²)²/Hz.</p>"
     )
     parts.append(

@@ -12,9 +12,10 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser(
         "modes",
         help="modal analysis of a vehicle model",
-        description="Damped modes of a linear vehicle model, sorted by undamped natural "
-        "frequency: f_n = |lambda| / 2 pi, f_d = |Im lambda| / 2 pi, zeta = -Re lambda / "
-        "|lambda| from the state matrix.",
+        description="Damped modes of a linear vehicle model, sorted by natural frequency: "
+        "f_n = |lambda| / 2 pi, f_d = |Im lambda| / 2 pi, zeta = -Re lambda / |lambda| from "
+        "the state matrix; f_0: the undamped normal mode (K phi = w^2 M phi) each pairs with "
+        "(largest modal assurance criterion).",
     )
     add_vehicle_option(parser)
     add_model_options(parser)
@@ -40,14 +41,17 @@ def run(args: argparse.Namespace) -> int:
         title += f" ({model.corners[0]}, sprung mass {model.sprung_mass:.1f} kg)"
     print(title)
     print(
-        f"{'mode':>4}  {'f_n [Hz]':>9}  {'f_d [Hz]':>9}  {'zeta':>6}  {'dominant DOF':<24}"
-        "  energy share"
+        f"{'mode':>4}  {'f_n [Hz]':>9}  {'f_d [Hz]':>9}  {'zeta':>6}  {'f_0 [Hz]':>9}"
+        f"  {'dominant DOF':<24}  energy share"
     )
     for number, mode in enumerate(found, start=1):
         shares = sorted(mode.energy_share.items(), key=lambda item: -item[1])
         text = ", ".join(f"{dof} {share:.0%}" for dof, share in shares[:3] if share >= 0.05)
+        undamped = (
+            "-" if mode.undamped_frequency_hz is None else f"{mode.undamped_frequency_hz:.3f}"
+        )
         print(
-            f"{number:>4}  {mode.undamped_frequency_hz:9.3f}  {mode.damped_frequency_hz:9.3f}"
-            f"  {mode.damping_ratio:6.3f}  {mode.dominant_dof:<24}  {text}"
+            f"{number:>4}  {mode.natural_frequency_hz:9.3f}  {mode.damped_frequency_hz:9.3f}"
+            f"  {mode.damping_ratio:6.3f}  {undamped:>9}  {mode.dominant_dof:<24}  {text}"
         )
     return 0
