@@ -158,4 +158,4 @@ def test_text_output_has_every_table(study):
     text = cs.format_tables(study)
     for title in ("Table 1", "Table 2", "Table 3", "Table 4", "Forecast errors", "Errata"):
         assert title in text
-    assert "-1335.3" in text  # the negative decoupled yaw inertia (DESIGN.md erratum 5)
+    assert "-1335.3" in text  # the negative decoupled yaw inertia (README erratum 5)

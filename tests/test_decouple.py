@@ -64,7 +64,7 @@ def test_corner_masses_follow_the_lever_rule_for_random_vehicles():
 
 
 def test_paper_car_corner_masses_contradict_its_text():
-    # DESIGN.md erratum 1: Eqs. 25-28 give 341 kg front and 250 kg rear (1182 * 1.5/2.6/2 and
+    # README erratum 1: Eqs. 25-28 give 341 kg front and 250 kg rear (1182 * 1.5/2.6/2 and
     # 1182 * 1.1/2.6/2); the text says the reverse. Rounded to the text's 1 kg.
     report = dc.decoupling_report(load_vehicle("wu2020"))
     rounded = {c: round(m) for c, m in report.corner_masses.items()}
@@ -80,7 +80,7 @@ def test_paper_car_corner_masses_contradict_its_text():
 
 
 def test_decoupled_inertias_and_indices_of_the_paper_car():
-    # Hand values (DESIGN.md errata 5, 6): m l_f l_r = 1182 * 1.1 * 1.5 = 1950.3,
+    # Hand values (README errata 5, 6): m l_f l_r = 1182 * 1.1 * 1.5 = 1950.3,
     # m l_1 l_2 = 1182 * 0.64 = 756.48.
     args = (1182.0, 1020.0, 2130.0, 615.0, 1.1, 1.5, 0.8, 0.8)
     paper = dc.decoupled_inertias(*args)
@@ -195,7 +195,7 @@ def test_corner_kinematics_agree_with_the_assembler():
 
 
 def test_seat_eq_10_as_printed_is_the_negative_of_the_seat_point():
-    # DESIGN.md erratum 3. Literal Eq. 10: z_cp = -z_c + l_4 theta_c + l_3 phi_c (paper roll).
+    # README erratum 3. Literal Eq. 10: z_cp = -z_c + l_4 theta_c + l_3 phi_c (paper roll).
     l4, l3 = 0.25, 0.45
     z, roll, pitch = 0.01, 0.003, -0.002
     literal = -z + l4 * pitch + l3 * dc.roll_to_paper(roll)
@@ -216,7 +216,7 @@ def test_lateral_eqs_11_to_14_as_printed_versus_a_real_roll():
     printed = dc.corner_lateral_motion(y, roll, yaw, lf, lr, l2, l1, paper=True)
     assert np.allclose(dc.to_paper_order(printed), literal, rtol=EXACT)
     # A real roll about x moves a point at height h sideways by -h * roll (exact rotation),
-    # whatever its lateral offset (DESIGN.md erratum 4).
+    # whatever its lateral offset (README erratum 4).
     heights = np.array([-0.45, -0.45, -0.43, -0.43])
     angle = 1e-7
     x, yy = dc.corner_positions(lf, lr, l2, l1)

@@ -94,7 +94,7 @@ def test_corrected_roll_row_is_the_moment_r_cross_f():
 
 
 def test_vertical_forces_only_are_statically_indeterminate():
-    # DESIGN.md erratum 8: gamma_i = 0 leaves Eqs. 1, 3, 4 for F_1..F_4 and F_p: rank 3.
+    # README erratum 8: gamma_i = 0 leaves Eqs. 1, 3, 4 for F_1..F_4 and F_p: rank 3.
     acc = {"heave": 0.8, "roll": -0.3, "pitch": 0.5}
     with pytest.raises(dc.IndeterminateError, match="rank 3 of 5"):
         dc.corner_forces(BODY, **acc)

@@ -103,7 +103,7 @@ def test_pre_estimates_transcribe_eqs_45_47_48():
     np.testing.assert_allclose(
         basis[2], np.arctan(((z[3] + z[4]) - (z[1] + z[2])) / (2 * (l_f + l_r))) / t_s**2
     )
-    # Eq. 48 gives the paper's roll (right side up, DESIGN/decouple); with l_1 the right
+    # Eq. 48 gives the paper's roll (right side up, README errata, decouple); with l_1 the right
     # half-track: (z_e2 - z_e1) is left minus right at the front -> ISO roll (left up).
     expected_roll = (
         np.arctan((l_f * (z[4] - z[3]) + l_r * (z[2] - z[1])) / ((l_f + l_r) * (l_1 + l_2)))

@@ -99,7 +99,7 @@ def test_plot_and_text_summary(main, tmp_path, capsys):
         (["road", "--class", "C", "--length", "10.01"], "whole multiple"),
         (["road", "--class", "C", "--method", "filter", "--waviness", "3"], "w = 2"),
         (["road", "--input", "missing.csv"], "not found"),
-        (["road", "--input", "x.csv", "--class", "C"], "apply only"),
+        (["road", "--input", "x.csv", "--class", "C"], "applies only"),
     ],
 )
 def test_bad_input_exits_2_without_traceback(main, capsys, argv, words):

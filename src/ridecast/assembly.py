@@ -1,6 +1,6 @@
 """Linear multibody assembly: mass, damping and stiffness matrices from DOFs and elements.
 
-Every linear vehicle model in ridecast comes out of this one assembler (DESIGN.md); no model
+Every linear vehicle model in ridecast comes out of this one assembler; no model
 matrix is typed by hand. Coordinates are measured from static equilibrium, so gravity does not
 appear in the equations of motion::
 

@@ -15,7 +15,7 @@ force-limited corners. For each configuration:
   :mod:`ridecast.forecast`, and their errors against the direct full-car simulation.
 
 Assumptions the paper forces (it gives no speed, no road realisation, no control law,
-DESIGN.md erratum 9), all in :class:`CaseStudyConfig`:
+README erratum 9), all in :class:`CaseStudyConfig`:
 
 - speed 20 m/s (72 km/h), 10 s, 200 Hz sampling, road seed 2020;
 - active corners: skyhook, F = -c_sky v_b with c_sky = 3000 N s/m, an ideal force actuator in
@@ -417,7 +417,7 @@ def _errata(report: Any, forecasts: dict) -> list[str]:
     errata = list(report.warnings)
     errata += [
         "Eq. 45 and Eq. 46 both read y''_c; Eq. 45 is the vertical one, z''_c from z_e1..z_e4 "
-        "(DESIGN.md erratum 2).",
+        "(README erratum 2).",
         "Eq. 48 as printed is left minus right, (z_e2 - z_e1) with corner 1 on the right: the "
         "ISO roll (left up), the opposite of the paper's own roll sign (right side up, Eq. 6); "
         "the fitted sigma_4 absorbs the sign.",
@@ -428,10 +428,10 @@ def _errata(report: Any, forecasts: dict) -> list[str]:
             100 * forecasts["passive"]["paper"].details["fit_relative_rms"]
         ),
         "With vertical forces only (gamma_i = 0) Eqs. 1-5 cannot give the four corner forces "
-        "and F_p (statically indeterminate, DESIGN.md erratum 8): the forecast takes the rig's "
+        "and F_p (statically indeterminate, README erratum 8): the forecast takes the rig's "
         "measured corner forces.",
         "The paper gives no corner, seat or tyre values, no speed, road realisation or control "
-        "law: its tables are reproduced in kind only (DESIGN.md erratum 9).",
+        "law: its tables are reproduced in kind only (README erratum 9).",
     ]
     paper = forecasts["passive"]["paper"].channels["pitch_acc"]
     naive = forecasts["passive"]["naive"].channels["pitch_acc"]

@@ -1,6 +1,6 @@
 """Decoupling a full-car body into four quarter cars (Wu, Zuo & Wang 2020, Section 2).
 
-What is here, by the paper's equations (all corrected where DESIGN.md's errata say so):
+What is here, by the paper's equations (corrected where the README's errata of the paper say so):
 
 - equivalent corner masses by the lever rule (Eqs. 25-28): :func:`equivalent_corner_masses`;
 - decoupled pitch, roll and yaw inertias (Eqs. 21-24) and the textbook dynamic indices
@@ -41,7 +41,7 @@ The paper's conventions, and the one place where they are converted (:func:`roll
 - F_p: the seat (driver) force, positive compressing the cushion, so it acts downward on the
   body at the seat point (x = l_4 forward, y = l_3 left of the CG; Eqs. 1, 3, 4).
 
-Errata handled here (DESIGN.md numbering)
+Errata handled here (numbered as in the README's errata of the paper)
 -----------------------------------------
 1. The text's corner masses (250 kg front, 341 kg rear) contradict Eqs. 25-28 (341 front,
    250 rear); the equations are followed, the text reported (:data:`PAPER_TEXT_CORNER_MASSES`).
@@ -56,13 +56,14 @@ Errata handled here (DESIGN.md numbering)
 8. With gamma_i = 0 the vertical problem is statically indeterminate (the warp force is free,
    and so is F_p): detected by the rank, and solved only under an explicit assumption.
 
-Found while implementing (not in DESIGN.md): Eqs. 41 and 43 write the yaw symbol varphi where
-the roll phi is meant (l_1 term), Eq. 44 the roll phi where yaw is meant (l_r term); every one
-of Eqs. 37-44 is a_i - a_ci = +/-(F_i/m_ci - a_ci)/2, i.e. the decoupled quarter car's
-acceleration is the mean of the rigid-body corner's and of F_i/m_ci. The paper's inertias
-violate I_x + I_z >= I_y, which every rigid body satisfies (I_x + I_z - I_y = 2 sum m y^2).
-Eqs. 15-24 themselves all hold exactly (``tests/test_decouple_algebra.py``), although the
-recipe the text gives for Eq. 21 adds Eqs. 15 (N m) and 18 (N m^2) of different dimensions.
+Found while implementing (not in the README list): Eqs. 41 and 43 write the yaw symbol
+varphi where the roll phi is meant (l_1 term), Eq. 44 the roll phi where yaw is meant (l_r
+term); every one of Eqs. 37-44 is a_i - a_ci = +/-(F_i/m_ci - a_ci)/2, i.e. the decoupled
+quarter car's acceleration is the mean of the rigid-body corner's and of F_i/m_ci. The
+paper's inertias violate I_x + I_z >= I_y, which every rigid body satisfies (I_x + I_z - I_y
+= 2 sum m y^2). Eqs. 15-24 themselves all hold exactly (``tests/test_decouple_algebra.py``),
+although the recipe the text gives for Eq. 21 adds Eqs. 15 (N m) and 18 (N m^2) of different
+dimensions.
 Eq. 23 holds with the printed Eqs. 11-14, not with a real roll of points below the CG.
 
 Typical use::
@@ -94,7 +95,7 @@ BODY_DOFS: tuple[str, ...] = ("heave", "lateral", "roll", "pitch", "yaw")
 PAPER_ROLL_SIGN = -1.0
 
 #: The corner masses the paper's text states for its car (Section 3), which contradict its
-#: own Eqs. 25-28 (DESIGN.md erratum 1). [kg]
+#: own Eqs. 25-28 (README erratum 1). [kg]
 PAPER_TEXT_CORNER_MASSES: dict[str, float] = {
     "front_left": 250.0,
     "front_right": 250.0,
@@ -256,7 +257,7 @@ def equivalent_corner_masses(
     The lever rule in both directions: m_ci = m_c (l_r or l_f)/(l_f + l_r) (l_1 or l_2)/(l_1 +
     l_2); a front corner takes the rear lever l_r, a left corner the right lever l_1. The four
     sum to m_c and put the CG where it is. For the paper's car: 341 kg front, 250 kg rear
-    (its text says the reverse, DESIGN.md erratum 1).
+    (its text says the reverse, README erratum 1).
 
     Examples
     --------
@@ -289,7 +290,7 @@ def decoupled_inertias(
     and for roll
 
     - ``convention="paper"``: I_x^h = I_x - m l_1 l_2 / 2, from the paper's choice
-      F^hh = F - m_ci z''_ci / 2 in Eq. 22 (DESIGN.md erratum 6);
+      F^hh = F - m_ci z''_ci / 2 in Eq. 22 (README erratum 6);
     - ``convention="textbook"``: I_x^h = I_x - m l_1 l_2, the same F^h as pitch and yaw.
 
     Zero means the corner masses alone carry that rotation (dynamic index 1). A negative
@@ -381,7 +382,7 @@ def seat_vertical_motion(
 
     z_p = z + l_3 roll - l_4 pitch (ISO; l_4 = ``seat_x`` forward, l_3 = ``seat_y`` left).
     With ``paper=True``, Eq. 10 as printed: z_cp = -z_c + l_4 theta_c + l_3 phi_c, which is
-    the negative of that point's displacement (DESIGN.md erratum 3).
+    the negative of that point's displacement (README erratum 3).
     """
     heave, roll, pitch = (np.asarray(v, float) for v in (heave, roll, pitch))
     if paper:
@@ -403,7 +404,7 @@ def corner_lateral_motion(
     """Lateral motion of each corner's body point (Wu 2020, Eqs. 11-14, corrected). [m, ...]
 
     y_i = y + x_i yaw - h_i roll, with h_i (``heights``, CORNERS order or scalar) the point's
-    height above the CG [m]: a roll moves a point sideways by its height (DESIGN.md
+    height above the CG [m]: a roll moves a point sideways by its height (README
     erratum 4). With ``paper=True``, Eqs. 11-14 as printed: y_c1 = y_c + l_f varphi_c + l_1
     phi_c, i.e. y + x_i yaw + y_i roll in ISO signs (``heights`` ignored).
     """
@@ -502,7 +503,7 @@ def force_system(body: RigidBody, angles: Any = 0.0, paper: bool = False) -> np.
     batch; A then has shape (..., 5, 5).
 
     Unless ``paper``, the roll row includes the roll moment of the lateral forces acting at
-    ``body.force_heights`` (-h_i F_iy, DESIGN.md erratum 4); Eq. 4 as printed lacks it.
+    ``body.force_heights`` (-h_i F_iy, README erratum 4); Eq. 4 as printed lacks it.
     """
     angles = np.broadcast_to(np.asarray(angles, float), (4, *np.shape(angles)[1:]))
     angles = np.moveaxis(angles, 0, -1)  # (..., 4)
@@ -572,7 +573,7 @@ def corner_forces(
     """Corner forces F_1..F_4 and seat force F_p from body accelerations (Wu 2020, Eqs. 1-5).
 
     Solves the linear system of :func:`force_system` instead of the Appendix's closed-form
-    lambdas (DESIGN.md erratum 7).
+    lambdas (README erratum 7).
 
     Parameters
     ----------
@@ -589,7 +590,7 @@ def corner_forces(
 
     With gamma_i != 0 the 5 x 5 system is generally regular and fixes all five forces. With
     gamma_i = 0 (vertical forces only) only Eqs. 1, 3, 4 remain for four corner forces and
-    F_p: rank 3, statically indeterminate (DESIGN.md erratum 8): the warp is free, and so is
+    F_p: rank 3, statically indeterminate (README erratum 8): the warp is free, and so is
     F_p unless given. Then an :class:`IndeterminateError` is raised unless ``warp_force``
     (and ``seat_force`` when there is a seat) or ``minimum_norm`` close it. Accelerations
     that no force set can produce (e.g. lateral with gamma_i = 0) raise an InputError.
@@ -643,7 +644,7 @@ def corner_forces(
             raise IndeterminateError(
                 [
                     f"corner forces: statically indeterminate, rank {rank} of {unknowns} "
-                    "unknowns (Wu 2020 Eqs. 1-5 with these angles; DESIGN.md erratum 8):",
+                    "unknowns (Wu 2020 Eqs. 1-5 with these angles; README erratum 8):",
                     "with vertical forces only a rigid body on four supports leaves the warp "
                     "force (pattern +1 -1 -1 +1 over front_left, front_right, rear_left, "
                     "rear_right) free" + (", and the seat force F_p" if seat_unknown else ""),
@@ -1029,7 +1030,7 @@ def decoupling_report(vehicle: Vehicle, tolerance: float = 0.1) -> DecouplingRep
             0,
             "corner masses: the paper's text says {:.0f} kg front, {:.0f} kg rear, but its "
             "Eqs. 25-28 give {:.1f} kg front, {:.1f} kg rear (lever rule, l_f = {} < l_r = {} "
-            "m); the equations are followed (DESIGN.md erratum 1)".format(
+            "m); the equations are followed (README erratum 1)".format(
                 text_masses["front_left"],
                 text_masses["rear_left"],
                 masses["front_left"],

@@ -115,6 +115,8 @@ def check_road_options(args: argparse.Namespace) -> list[str]:
     realizations = getattr(args, "realizations", 1)
     if realizations < 1:
         problems.append(f"--realizations {realizations!r}: must be >= 1")
+    if not problems:
+        problems += _memory_problems(realizations, args.duration / args.dt + 1)
     if args.road_file is not None and realizations != 1:
         problems.append("--realizations: a road file is one road; use 1")
     if args.road_file is not None and args.seed is not None:
@@ -122,6 +124,36 @@ def check_road_options(args: argparse.Namespace) -> list[str]:
     if args.road_file is not None and getattr(args, "lateral_road", None) is not None:
         problems.append("--lateral-road applies to a random road (--road), not --road-file")
     return problems
+
+
+#: Arrays of n_time doubles per realisation a run holds at its peak, for the memory check:
+#: 16 wheel inputs and up to 30 output channels.
+ARRAYS_PER_REALIZATION = 46
+
+
+def _available_memory() -> float | None:
+    """Memory available to a new process [bytes] (Linux: MemAvailable), or None."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as handle:
+            for line in handle:
+                if line.startswith("MemAvailable:"):
+                    return float(line.split()[1]) * 1024.0
+    except OSError:
+        pass
+    return None
+
+
+def _memory_problems(realizations: int, n_time: float) -> list[str]:
+    """A run that cannot fit in memory, said before it starts (not after minutes of work)."""
+    available = _available_memory()
+    needed = 8.0 * ARRAYS_PER_REALIZATION * realizations * n_time
+    if available is None or needed <= available:
+        return []
+    return [
+        f"{realizations} realisation(s) of {n_time:.4g} samples need about {needed / 1e9:.3g} GB, "
+        f"more than the {available / 1e9:.3g} GB available: use fewer --realizations, a "
+        "shorter --duration or a larger --dt"
+    ]
 
 
 def road_inputs(args: argparse.Namespace, vehicle: Any):

@@ -70,13 +70,22 @@ def register(subparsers) -> None:
     parser.set_defaults(func=run)
 
 
+#: File name endings matplotlib's default (Agg) backend writes.
+PLOT_FORMATS = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".tif", ".tiff", ".webp", ".eps", ".ps")
+
+
 def run(args: argparse.Namespace) -> int:
     import json
+    import os
 
     from ridecast.errors import InputError
     from ridecast.road import RoadProfile, iso8608_profile, plot_psd, road_summary
     from ridecast.road.spectrum import check_road_class, resolve_gd0
 
+    if args.plot and os.path.splitext(args.plot)[1].lower() not in PLOT_FORMATS:
+        raise InputError(
+            f"--plot {args.plot}: the file name must end in one of {', '.join(PLOT_FORMATS)}"
+        )
     if args.input:
         given = [
             name
@@ -87,7 +96,10 @@ def run(args: argparse.Namespace) -> int:
             options = ", ".join(
                 "--" + name.replace("road_", "").replace("_", "-") for name in given
             )
-            raise InputError(f"--input reads a road file; {options} apply only to a generated road")
+            verb = "applies" if len(given) == 1 else "apply"
+            raise InputError(
+                f"--input reads a road file; {options} {verb} only to a generated road"
+            )
         profile = RoadProfile.from_csv(args.input)
         header = {"source": args.input}
         target = None

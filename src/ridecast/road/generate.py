@@ -34,7 +34,7 @@ Two generators, one target spectrum G_d(n) (:func:`ridecast.road.spectrum.iso860
     :class:`ShapingFilterRoad` streams it in chunks of any size.
 
 Two tracks: the right track mixes the *amplitudes* of the left track's harmonics and of an
-independent set (Dodds & Robson 1973; DESIGN.md: mix amplitudes, not phases):
+independent set (Dodds & Robson 1973: mix amplitudes, not phases):
 
     R_k = A_k (gamma_k e^{i phi_k} + sqrt(1 - gamma_k^2) e^{i psi_k})
 
@@ -136,7 +136,10 @@ def _check_grid(length: float, dx: float) -> int:
     if n_steps < 1:
         raise InputError(f"length = {length!r}: must be at least dx = {dx!r} [m]")
     if n_steps > 2e8:
-        raise InputError(f"length / dx = {n_steps}: more than 2e8 samples; use a larger dx")
+        raise InputError(
+            f"length / dx = {n_steps}: more than 2e8 samples; use a larger dx (dx = {dx:g} m: "
+            "in a simulation, speed x time step)"
+        )
     return n_steps + 1
 
 

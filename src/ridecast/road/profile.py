@@ -280,8 +280,8 @@ def read_road_csv(path: str | Path) -> RoadProfile:
         if not distance[i] > distance[i - 1]:
             kind = "repeated" if distance[i] == distance[i - 1] else "decreasing"
             problems.append(
-                f"{where}, line {row_lines[i]}: distance = {distance[i]!r} is {kind} "
-                f"(previous row, line {row_lines[i - 1]}: {distance[i - 1]!r}); "
+                f"{where}, line {row_lines[i]}: distance = {float(distance[i])!r} is {kind} "
+                f"(previous row, line {row_lines[i - 1]}: {float(distance[i - 1])!r}); "
                 "distance must increase strictly"
             )
             if len(problems) >= MAX_REPORTED_PROBLEMS:
