@@ -42,3 +42,33 @@ def test_bad_input_exits_2_with_a_message(argv, capsys):
     err = capsys.readouterr().err
     assert err.startswith(f"ridecast {argv[0]}: error:")
     assert "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        # A file the command writes in a folder that does not exist (the road is written
+        # after it is generated; the OSError becomes a message).
+        (["road", "--class", "C", "--seed", "1", "--out", "/nonexistent/x.csv"], "No such file"),
+        # A plot format matplotlib cannot write: refused before the road is generated.
+        (["road", "--class", "C", "--seed", "1", "--plot", "p.txt"], "must end in one of"),
+        # 1e10 samples (10 s at 1 ns) need ~3.7 TB: refused before the run (at 1e-7 s, on a
+        # 24 GB machine, the run used to grow to 9 GB with no word for 40 s).
+        (["simulate", "--road", "iso8608:C", "--seed", "1", "--dt", "1e-9"], "GB available"),
+        (["compare", "--road", "iso8608:C", "--realizations", "100000000"], "GB available"),
+    ],
+)
+def test_file_and_memory_errors_are_messages(argv, message, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"ridecast {argv[0]}: error:") and message in err
+    assert "Traceback" not in err
+
+
+def test_unknown_option_shows_the_sub_command_usage(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["rig", "--road", "iso8608:C", "--out", "x", "--model", "full8"])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("usage: ridecast rig")
+    assert "unrecognized arguments: --model full8" in err
