@@ -35,6 +35,9 @@ def test_parser_does_not_import_numpy():
         ["rig", "--road", "iso8608:C", "--dt", "0.05", "--out", "never"],  # skips the road
         ["forecast", "no_such_directory"],
         ["case-study", "--speed", "-1", "--no-files"],
+        ["case-study", "--seed", "-1", "--no-files"],
+        ["case-study", "--no-files", "--out", "ignored"],
+        ["compare", "--road", "iso8608:C", "--controllers", ""],
     ],
 )
 def test_bad_input_exits_2_with_a_message(argv, capsys):

@@ -209,13 +209,16 @@ def test_every_problem_reported_at_once(tmp_path):
     with pytest.raises(VehicleError) as info:
         loads_vehicle(text)
     message = str(info.value)
+    # An unknown key and bad values, all in one report (the values used to show only after
+    # the key was fixed).
     assert "seat.z: unknown key" in message
-    # Unknown keys stop the build before values are checked; fix them and the values show.
-    with pytest.raises(VehicleError) as info:
-        loads_vehicle(text.replace("\nz = 1", ""))
-    message = str(info.value)
     assert "body.mass = -1: must be > 0" in message
     assert "corners.front.tire_stiffness = -2: must be > 0" in message
+    # A missing key stops the build before the values are checked.
+    with pytest.raises(VehicleError) as info:
+        loads_vehicle(text.replace("cg_height = 0.55\n", ""))
+    message = str(info.value)
+    assert "body.cg_height: missing" in message and "body.mass" not in message
 
 
 def test_missing_and_unreadable_files(tmp_path, capsys):

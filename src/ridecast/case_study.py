@@ -180,6 +180,10 @@ def check_config(config: CaseStudyConfig) -> list[str]:
         )
     if not (finite(config.noise) and config.noise >= 0):
         problems.append(f"noise = {config.noise!r}: must be a finite number >= 0 (relative RMS)")
+    for name in ("seed", "noise_seed"):
+        value = getattr(config, name)
+        if not (isinstance(value, int) and not isinstance(value, bool) and value >= 0):
+            problems.append(f"{name} = {value!r}: must be an integer >= 0")
     return problems
 
 
@@ -229,7 +233,10 @@ def run_case_study(
     model14 = full_car(vehicle, seat=vehicle.seat is not None, lateral=True)
     full, full14, rigs, forecasts, errors = {}, {}, {}, {}, {}
     for name, controller in controllers.items():
-        say(f"{name}: full vehicle (8-DOF, 14-DOF) and virtual rig (four quarter cars)")
+        say(
+            f"{name}: full vehicle ({model8.name}, {model14.name}) and virtual rig (four "
+            "quarter cars)"
+        )
         rigs[name], extra = rig.virtual_rig_from_inputs(
             vehicle,
             inputs,
@@ -519,12 +526,13 @@ def format_tables(study: CaseStudy) -> str:
         f"{p4['vertical']['rear_quarter']}"
     )
     lines += ["", "14-DOF car with the lateral input: RMS [m/s^2, rad/s^2]"]
+    planar = "8-DOF" if study.vehicle.seat is not None else "7-DOF"
     for configuration in CONFIGURATIONS:
         e = t["lateral"][configuration]
         lines.append(
             f"  {configuration:<8} lateral {e['lateral_acc_rms']:.4g}, yaw {e['yaw_acc_rms']:.4g}; "
-            f"heave {e['heave_acc_rms_full14']:.4g} (8-DOF {e['heave_acc_rms_full8']:.4g}), roll "
-            f"{e['roll_acc_rms_full14']:.4g} (8-DOF {e['roll_acc_rms_full8']:.4g})"
+            f"heave {e['heave_acc_rms_full14']:.4g} ({planar} {e['heave_acc_rms_full8']:.4g}), "
+            f"roll {e['roll_acc_rms_full14']:.4g} ({planar} {e['roll_acc_rms_full8']:.4g})"
         )
     lines += [
         "",

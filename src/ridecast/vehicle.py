@@ -365,18 +365,22 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "") -> Vehicle:
             )
         merged[corner] = values
 
-    if problems:
+    # Unknown keys do not stop the value checks (so that one run reports every problem);
+    # anything missing or malformed does.
+    if any("unknown key" not in problem for problem in problems):
         raise VehicleError([f"vehicle file {source or name!r}:", *problems])
 
     vehicle = Vehicle(
         name=name,
         description=description,
-        body=Body(**body_table),
-        seat=Seat(**seat_table) if seat_table is not None else None,
+        body=Body(**{k: v for k, v in body_table.items() if k in body_fields}),
+        seat=Seat(**{k: v for k, v in seat_table.items() if k in seat_fields})
+        if seat_table is not None
+        else None,
         corners={c: _make_corner(merged[c]) for c in CORNERS},
         source=source,
     )
-    problems = _check_values(vehicle, where)
+    problems += _check_values(vehicle, where)
     if problems:
         raise VehicleError([f"vehicle file {source or name!r}:", *problems])
     return vehicle

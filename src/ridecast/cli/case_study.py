@@ -13,6 +13,9 @@ records, case_study.json and a self-contained report.html to --out. Reproducible
 seeds); progress goes to stderr."""
 
 
+DEFAULT_OUT = "ridecast-case-study"
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "case-study",
@@ -21,9 +24,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--out",
-        default="ridecast-case-study",
+        default=None,
         metavar="DIR",
-        help="output directory (default ridecast-case-study/)",
+        help=f"output directory (default {DEFAULT_OUT}/)",
     )
     p.add_argument("--json", action="store_true", help="print the results as JSON (no progress)")
     p.add_argument("--duration", type=float, default=10.0, help="record length [s] (default 10)")
@@ -58,8 +61,11 @@ def run(args: argparse.Namespace) -> int:
     )
     progress = None if args.json else cs.stderr_progress
     problems = cs.check_config(config)
+    if args.no_files and args.out is not None:
+        problems.append("--out: --no-files writes nothing; give one or the other")
     if problems:
         raise InputError(problems)
+    args.out = args.out or DEFAULT_OUT
     if not args.no_files:
         cs.prepare_directory(args.out)  # a bad --out fails now, not after the run
     study = cs.run_case_study(config, progress=progress)

@@ -100,6 +100,8 @@ def controllers_from_args(args: argparse.Namespace) -> dict:
     specs = []
     if args.controllers is not None:
         specs += split_controllers(args.controllers)
+        if not specs:
+            raise InputError(f"--controllers {args.controllers!r}: names no controller")
     specs += list(args.controller or [])
     if not specs:
         specs = split_controllers(DEFAULT_CONTROLLERS)

@@ -21,7 +21,9 @@ def add_model_options(parser: argparse.ArgumentParser, default: str = "full8") -
     """``--model``, ``--corner`` and ``--sprung-mass`` (the latter two for the quarter car)."""
     from ridecast.names import MODEL_NAMES
 
-    parser.add_argument("--model", default=default, choices=MODEL_NAMES, help="vehicle model")
+    parser.add_argument(
+        "--model", default=default, choices=MODEL_NAMES, help=f"vehicle model (default {default})"
+    )
     parser.add_argument(
         "--corner",
         default=None,
