@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 from conftest import random_vehicle, replace_corners
 from ridecast import models
 from ridecast.modal import modes, normal_modes
+from ridecast.models import GRAVITY
 from ridecast.vehicle import CORNERS, Body, Corner, Vehicle
 
 # ---------------------------------------------------------------------------------------------
@@ -73,6 +74,18 @@ def _energies(vehicle: Vehicle, seat: bool, lateral: bool):
                 else:
                     total += spec.suspension_lateral_stiffness * link**2
                     total += spec.tire_lateral_stiffness * q[f"{c}_wheel_lateral"] ** 2
+                    # The corner's roll centre carries its static share of the body weight
+                    # (lever rule); rolled by phi, the CG sinks by (h_cg - h_rc) phi^2 / 2
+                    # relative to it: V = -W (h_cg - h_rc) phi^2 / 2.
+                    lengthwise = (b.cg_to_rear_axle if x > 0 else b.cg_to_front_axle) / (
+                        b.cg_to_front_axle + b.cg_to_rear_axle
+                    )
+                    across = (b.cg_to_right_wheels if y > 0 else b.cg_to_left_wheels) / (
+                        b.cg_to_left_wheels + b.cg_to_right_wheels
+                    )
+                    weight = GRAVITY * b.mass * lengthwise * across
+                    roll = q.get("roll", 0.0)
+                    total -= weight * (b.cg_height - spec.roll_center_height) * roll**2
         if seat:
             s = vehicle.seat
             under = _point_displacement(q, np.array([s.x, s.y, 0.0]))[2]

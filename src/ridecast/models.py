@@ -424,8 +424,12 @@ def full_car(vehicle: Vehicle, seat: bool = False, lateral: bool = False) -> Lin
     (``suspension_lateral_stiffness``, ``suspension_lateral_damping``) joins each wheel to the
     body point at the corner's ``roll_center_height``, which body roll moves laterally by its
     height below the CG; a lateral tyre spring joins each wheel to its lateral road input.
-    With every roll-centre height equal to the CG height the vertical dynamics are exactly
-    those of the 8-DOF car.
+    The body's weight, carried through the roll centres, overturns it as it rolls: a roll
+    stiffness of -m g (h_cg - h_ra), h_ra the roll-centre heights weighted by each corner's
+    static share of the body's weight (lever rule; (l_r h_front + l_f h_rear) / L for equal
+    heights left and right; the seat's weight is left out, its height being no parameter).
+    wu2020: -5.1 kN m/rad, 10 % of the springs' roll stiffness. With every roll-centre height
+    equal to the CG height the vertical dynamics are exactly those of the 8-DOF car.
     """
     b = vehicle.body
     if seat and vehicle.seat is None:
@@ -485,6 +489,17 @@ def full_car(vehicle: Vehicle, seat: bool = False, lateral: bool = False) -> Lin
                 displacement={wheel_lateral: -spec.tire_lateral_stiffness},
                 road={road_lateral: spec.tire_lateral_stiffness},
             )
+    if lateral:
+        # Each corner's roll centre carries its static share of the body weight (lever rule
+        # lengthwise and across); rolled by phi, the CG sinks by (h_cg - h_rc) phi^2 / 2.
+        axis = 0.0
+        for corner in CORNERS:
+            x, y = vehicle.corner_position(corner)
+            lengthwise = (b.cg_to_rear_axle if x > 0 else b.cg_to_front_axle) / vehicle.wheelbase
+            across = (b.cg_to_right_wheels if y > 0 else b.cg_to_left_wheels) / vehicle.track_width
+            axis += lengthwise * across * vehicle.corners[corner].roll_center_height
+        overturning = GRAVITY * b.mass * (b.cg_height - axis)
+        asm.add_element("body_weight_roll", -overturning, 0.0, {"roll": 1.0})
     if seat:
         _add_seat(asm, vehicle.seat, outputs)
         gravity["seat"] = vehicle.seat.mass
