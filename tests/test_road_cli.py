@@ -114,3 +114,11 @@ def test_bad_road_file_exits_2(main, tmp_path, capsys):
     assert main(["road", "--input", str(bad)]) == 2
     err = capsys.readouterr().err
     assert "line 4" in err and "Traceback" not in err
+
+
+def test_fit_band_reported_as_covered(main, capsys):
+    # dx = 1 m: the PSD stops at the Nyquist frequency 0.5 cycles/m, inside the default fit
+    # band 0.05-2 cycles/m; the summary reports the band the fit actually used.
+    assert main(["road", "--class", "C", "--dx", "1", "--seed", "1", "--json"]) == 0
+    low, high = json.loads(capsys.readouterr().out)["fit_band"]
+    assert low == 0.05 and 0.45 < high <= 0.5

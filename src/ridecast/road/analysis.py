@@ -147,7 +147,8 @@ def road_summary(
     """Estimated roughness, waviness, RMS and coherence of a (uniformly sampled) road.
 
     Returns a JSON-ready dict: ``estimated_gd0`` [m^3] and ``estimated_waviness`` fitted to
-    the mean of the left and right PSDs over ``fit_band``; ``estimated_class``; RMS of each
+    the mean of the left and right PSDs over ``fit_band`` (reported as the part of it the PSD
+    covers, up to the Nyquist frequency 1 / (2 dx)); ``estimated_class``; RMS of each
     track about its mean [m]; ``coherence``: at each of ``coherence_at`` [cycles/m], the
     Welch magnitude-squared coherence, its square root, and (when the track width is known)
     the isotropic model's gamma and gamma^2. The Welch estimates at the lowest
@@ -157,6 +158,8 @@ def road_summary(
     frequency, psd_left = profile_psd(profile.left, dx)
     _, psd_right = profile_psd(profile.right, dx)
     gd0, waviness = fit_iso8608(frequency, 0.5 * (psd_left + psd_right), fit_band)
+    # The band the estimates actually cover (a coarse dx cuts it at the Nyquist frequency).
+    covered = (max(fit_band[0], float(frequency[1])), min(fit_band[1], float(frequency[-1])))
     width = track_width if track_width is not None else profile.track_width
     coherence_frequency, squared = track_coherence(profile.left, profile.right, dx)
     rows = []
@@ -183,7 +186,7 @@ def road_summary(
         "dx": dx,
         "n_points": profile.n_points,
         "track_width": width,
-        "fit_band": list(fit_band),
+        "fit_band": list(covered),
         "estimated_gd0": gd0,
         "estimated_waviness": waviness,
         "estimated_class": classify_gd0(gd0),
