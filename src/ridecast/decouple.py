@@ -1061,7 +1061,8 @@ def _verdict(indices: dict[str, float], measures: dict[str, Any], tolerance: flo
     lines.append(
         f"front/rear (bounce and pitch, left-right identical inputs): pitch dynamic index "
         f"{pitch:.3f} ({'near' if near else 'far from'} 1); a corner pair's own force explains "
-        f"{100 * axle.min():.1f} % of its acceleration variance"
+        f"{100 * axle.min():.1f} % of its acceleration variance (the other axle's force: "
+        f"{100 * np.sqrt(max(0.0, 1.0 - axle.min())):.1f} % of its RMS acceleration)"
         + (": front and rear act almost as independent quarter cars" if near else "")
     )
     roll = indices["roll"]
