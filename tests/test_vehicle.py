@@ -4,7 +4,6 @@ clearly (exit status 2, a message naming the field, no traceback)."""
 from __future__ import annotations
 
 import math
-import textwrap
 from pathlib import Path
 
 import pytest
@@ -245,7 +244,9 @@ def test_vehicles_command_lists_and_prints(capsys):
     assert main(["vehicles", "wu2020"]) == 0
     text = capsys.readouterr().out
     assert loads_vehicle(text) == load_vehicle("wu2020")
-    assert textwrap.dedent(text).startswith('name = "wu2020"')
+    # A preset is printed as shipped: with the comments that say which values are assumed.
+    assert text.startswith("# The case-study car of Wu, Zuo & Wang (2020)")
+    assert "ASSUMED (the paper gives no values)" in text
 
 
 def test_readme_vehicle_example_loads():

@@ -430,6 +430,14 @@ def preset_names() -> list[str]:
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
+def preset_text(name: str) -> str:
+    """The TOML text of a built-in preset as shipped, with the comments that give its sources
+    and assumptions."""
+    if name not in preset_names():
+        raise VehicleError(f"preset {name!r}: not one of {', '.join(preset_names())}")
+    return (resources.files("ridecast") / "presets" / f"{name}.toml").read_text(encoding="utf-8")
+
+
 def load_vehicle(name_or_path: str | Path) -> Vehicle:
     """Load a built-in preset by name (e.g. ``"wu2020"``) or a vehicle TOML file by path.
 
@@ -439,8 +447,7 @@ def load_vehicle(name_or_path: str | Path) -> Vehicle:
     text_name = str(name_or_path)
     path = Path(text_name)
     if text_name in preset_names() and not path.suffix:
-        resource = resources.files("ridecast") / "presets" / f"{text_name}.toml"
-        return loads_vehicle(resource.read_text(encoding="utf-8"), source=f"preset {text_name}")
+        return loads_vehicle(preset_text(text_name), source=f"preset {text_name}")
     if path.is_file():
         try:
             text = path.read_text(encoding="utf-8")

@@ -10,17 +10,20 @@ def register(subparsers) -> None:
         "vehicles",
         help="list the built-in vehicles",
         description="List the built-in vehicle presets; with a NAME, print that vehicle as a "
-        "TOML file (a starting point for your own).",
+        "TOML file (a starting point for your own): a preset as shipped, with the comments "
+        "that give its sources and assumed values; a vehicle file as ridecast reads it.",
     )
     parser.add_argument("name", nargs="?", help="print this preset (or vehicle file) as TOML")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from ridecast.vehicle import load_vehicle, preset_names
+    from ridecast.vehicle import load_vehicle, preset_names, preset_text
 
     if args.name:
-        print(load_vehicle(args.name).to_toml(), end="")
+        vehicle = load_vehicle(args.name)  # validates a preset too
+        is_preset = args.name in preset_names() and not args.name.endswith(".toml")
+        print(preset_text(args.name) if is_preset else vehicle.to_toml(), end="")
         return 0
     for name in preset_names():
         vehicle = load_vehicle(name)
