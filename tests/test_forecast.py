@@ -299,9 +299,48 @@ def test_assembly_takes_the_tyre_from_the_rig_not_the_vehicle_file(paper_car_cas
     assert max(e["relative_rms_error"] for e in errors.values()) < 0.005
 
 
+def test_tyre_damping_a_slow_rig_and_a_short_record(paper_car_case):
+    # With tyre damping the road rate from the samples errs near the fit band's top (the
+    # virtual rig's road has content above its Nyquist frequency): c_t = 300 N s/m measured
+    # +2 to +6 %, k_t -0.2 to -0.4 %, forecast 0.7 %; bounds 10 %, 1 %, 1.5 %.
+    vehicle, _, _ = paper_car_case
+    damped = vehicle.replace(
+        corners={
+            c: dataclasses.replace(spec, tire_damping=300.0) for c, spec in vehicle.corners.items()
+        }
+    )
+    inputs = road_wheel_inputs(vehicle, 20.0, 6.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)
+    records = rig.virtual_rig_from_inputs(damped, inputs)
+    result = fc.forecast(records, vehicle, "assembly")
+    for corner, fit in result.details["identified_corners"].items():
+        assert fit["tire_stiffness"] == pytest.approx(200e3, rel=0.01), corner
+        assert fit["tire_damping"] == pytest.approx(300.0, rel=0.1), corner
+    errors = fc.channel_errors(result.channels, fc.direct_simulation(records, damped))
+    assert max(e["relative_rms_error"] for e in errors.values()) < 0.015
+    # A 40 Hz rig cannot resolve the wheel hop (the band would end at 12 Hz).
+    record = records.corners["front_left"]
+    every = slice(None, None, 5)
+    with pytest.raises(InputError, match="too low to identify the tyre"):
+        fc.identify_tire(
+            records.time[every],
+            record.road[every],
+            record.sprung_acc[every],
+            record.travel[every],
+            record.force()[every],
+        )
+    # A 3 s record is too short for the fit: the vehicle file's tyre, with a warning.
+    short = road_wheel_inputs(vehicle, 20.0, 3.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)
+    result = fc.forecast(rig.virtual_rig_from_inputs(vehicle, short), vehicle, "assembly")
+    assert all(
+        fit["tire_source"] == "vehicle file"
+        for fit in result.details["identified_corners"].values()
+    )
+    assert any("too short" in w for w in result.details["warnings"])
+
+
 def test_identify_tire_survives_noise_and_an_accelerometer_offset(paper_car_case):
     # 2 % noise on every channel and a 0.05 m/s^2 offset on the sprung accelerometer: the
-    # integrals drift (t^2), the fit band (3-30 Hz) removes the drift. Measured 0.4 %; 2 %
+    # integrals drift (t^2), the fit band (3-20 Hz) removes the drift. Measured 0.4 %; 2 %
     # bounds it.
     vehicle, _, _ = paper_car_case
     inputs = road_wheel_inputs(vehicle, 20.0, 6.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)

@@ -78,6 +78,21 @@ def test_quarter_car_against_its_characteristic_polynomial(wu2020):
     assert found[0].natural_frequency_hz / found[0].undamped_frequency_hz - 1 > 0.01
 
 
+def test_a_statically_unstable_car_still_shows_its_modes(wu2020):
+    # Soft springs under a high CG: the weight's overturning moment beats the roll stiffness
+    # (K indefinite). normal_modes refuses, but modes() still shows the diverging root,
+    # the diagnosis, with no undamped pairing.
+    import dataclasses
+
+    soft = replace_corners(wu2020, spring_stiffness=4000.0, roll_center_height=0.0)
+    soft = soft.replace(body=dataclasses.replace(soft.body, cg_height=0.9))
+    found = modes(models.full14(soft))
+    assert all(m.undamped_frequency_hz is None for m in found)
+    assert any(m.damped_frequency_hz == 0.0 and m.damping_ratio == 1.0 for m in found)
+    eigenvalues = np.linalg.eigvals(models.full14(soft).state_space().A)
+    assert eigenvalues.real.max() > 0  # the premise: it is unstable
+
+
 def test_normal_modes_reject_an_unstable_stiffness(wu2020):
     from ridecast.errors import InputError
     from ridecast.modal import normal_modes
@@ -95,6 +110,11 @@ def test_overdamped_mode_reported_with_zeta_one(wu2020):
     found = modes(models.quarter_car(heavy))
     real = [m for m in found if m.damped_frequency_hz == 0.0]
     assert real and all(m.damping_ratio == 1.0 for m in real)
+    # The oscillating root (the wheel on its tyre, 3.65 Hz) pairs with an undamped normal
+    # mode before any real root does; of the two real roots one takes the other normal mode.
+    oscillating = [m for m in found if m.damped_frequency_hz > 0.0]
+    assert len(oscillating) == 1 and oscillating[0].undamped_frequency_hz is not None
+    assert sum(m.undamped_frequency_hz is None for m in real) == 1
     # Every eigenvalue is accounted for: complex pairs once, real roots singly.
     assert sum(1 if m.damped_frequency_hz == 0 else 2 for m in found) == 4
 

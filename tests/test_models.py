@@ -534,3 +534,34 @@ def test_quarter_car_always_stable(sprung, unsprung, spring, damper, tire):
     assert np.linalg.eigvals(model.state_space().A).real.max() < 0
     lowest, _ = normal_modes(model)
     assert lowest[0] < np.sqrt(spring / sprung) / (2 * np.pi)
+
+
+def test_full14_roll_mode_is_the_textbook_roll_axis_mode(wu2020):
+    # Rigid tyres and lateral links: the body rolls about its roll axis at height h_rc, so
+    # its undamped roll frequency is the textbook sqrt((K_phi - m g h') / (I_x + m h'^2)) / 2 pi
+    # with K_phi = sum k_s y_i^2 and h' = h_cg - h_rc (Gillespie, Fundamentals of Vehicle
+    # Dynamics, Ch. 8: the roll axis model), the weight's overturning moment included.
+    # Agreement 1e-3: the 1e9-1e10 N/m "rigid" tyres and links leave ~1e-5.
+    stiff = replace_corners(
+        wu2020,
+        roll_center_height=0.1,
+        tire_stiffness=1e9,
+        suspension_lateral_stiffness=1e10,
+        tire_lateral_stiffness=1e10,
+    )
+    b = stiff.body
+    roll_stiffness = sum(
+        stiff.corners[c].spring_stiffness * stiff.corner_position(c)[1] ** 2 for c in CORNERS
+    )
+    lever = b.cg_height - 0.1
+    expected = np.sqrt(
+        (roll_stiffness - b.mass * models.GRAVITY * lever) / (b.roll_inertia + b.mass * lever**2)
+    ) / (2 * np.pi)
+    found = [m for m in modes(models.full_car(stiff, lateral=True)) if m.dominant_dof == "roll"]
+    assert len(found) == 1
+    assert found[0].undamped_frequency_hz == pytest.approx(expected, rel=1e-3)
+    # Without the overturning term it would be 5 % higher: the test tells them apart.
+    assert (
+        np.sqrt(roll_stiffness / (b.roll_inertia + b.mass * lever**2)) / (2 * np.pi)
+        > 1.04 * expected
+    )

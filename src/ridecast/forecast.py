@@ -71,21 +71,21 @@ Methods (:data:`METHODS`)
     quarter cars' forces open loop: exact when the full car's corners move as the quarter
     cars did (dynamic index 1, see :mod:`ridecast.decouple`), otherwise biased.
 
-``assembly`` -- the better forecast: the four rig corners are *identified* and assembled
-    with the vehicle's real body (mass, inertias, geometry, seat) into the 8-DOF (or 7-DOF)
-    full car of :mod:`ridecast.models`, driven by the rig's road columns. Identification per
-    corner (:func:`identify_corner`, :func:`identify_tire`): the suspension force F_i (step
-    2) regressed by least squares on the travel s and its rate s': F = -k s - c s'; the tyre
-    from the tyre force the record implies, F_t = F_i + m_u a_u, regressed on the tyre
-    deflection and its rate; the unsprung mass from ``rig.toml`` (else the vehicle file).
-    A tyre that cannot be identified (a record shorter than 3.3 s, a poor fit) is taken
-    from the vehicle file, with a warning; so is a tyre stiffness that differs from the
-    file's by more than 5 %. For a corner declared active in ``rig.toml`` (``active =
-    true``) the regression cannot separate the passive part from the actuator's force (the
-    law correlates with the travel rate), so its passive k, c come from the vehicle file and
-    the rest of the measured force, F - (-k s - c s') -- the actuator's force on the rig --
-    is replayed open loop as the corner's actuator force (an approximation: a feedback law
-    would react to the full car's motion, not the quarter car's). Given a control law
+``assembly`` -- the better forecast: the four rig corners are *identified* and assembled with
+    the vehicle's real body (mass, inertias, geometry, seat) into the 8-DOF (or 7-DOF) full car
+    of :mod:`ridecast.models`, driven by the rig's road columns. Identification per corner
+    (:func:`identify_corner`, :func:`identify_tire`): the suspension force F_i (step 2)
+    regressed by least squares on the travel s and its rate s': F = -k s - c s'; the tyre from
+    the tyre force the record implies, F_t = F_i + m_u a_u, regressed on the tyre deflection and
+    its rate; the unsprung mass from ``rig.toml`` (else the vehicle file). A tyre that cannot be
+    identified (a record shorter than 3.3 s, a rig sampled below 50 Hz, a poor fit) is taken
+    from the vehicle file, with a warning; an identified tyre stiffness more than 5 % off the
+    file's is used, with a warning. For a corner declared active in ``rig.toml`` (``active =
+    true``) the regression cannot separate the passive part from the actuator's force (the law
+    correlates with the travel rate), so its passive k, c come from the vehicle file and the
+    rest of the measured force, F - (-k s - c s') -- the actuator's force on the rig -- is
+    replayed open loop as the corner's actuator force (an approximation: a feedback law would
+    react to the full car's motion, not the quarter car's). Given a control law
     (``controller=``) the assembled car is instead simulated in closed loop under it: the law
     the active corners ran, or, on a passive rig, a law to forecast (what the car the rig
     measured would do under it). For passive linear corners the assembled model is the full
@@ -429,11 +429,11 @@ def _forces(records: RigRecords, vehicle: Vehicle) -> dict[str, NDArray[np.float
     return channels
 
 
-def _travel_rate(time: NDArray[np.float64], travel: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Travel rate: derivative of the not-a-knot cubic spline through the samples. [m/s]"""
+def _rate(time: NDArray[np.float64], values: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Rate of a sampled signal: derivative of the not-a-knot cubic spline through it."""
     from scipy.interpolate import CubicSpline
 
-    return CubicSpline(time, travel).derivative()(time)
+    return CubicSpline(time, values).derivative()(time)
 
 
 def _forecast_channels(outputs: dict[str, NDArray[np.float64]]) -> dict[str, NDArray[np.float64]]:
@@ -461,7 +461,7 @@ def identify_corner(
     the order of (omega dt)^4 / 100 inside the record: 1e-4 at 10 Hz and 200 Hz sampling;
     plain central differences would give (omega dt)^2 / 6 = 1.6 % there and bias c).
     """
-    rate = _travel_rate(time, travel)
+    rate = _rate(time, travel)
     design = np.column_stack([-travel, -rate])
     scale = np.linalg.norm(design, axis=0)
     if np.any(scale == 0):
@@ -480,9 +480,15 @@ def identify_corner(
 
 #: Band [Hz] of the tyre fit (:func:`identify_tire`): it holds the wheel hop of cars (10-15
 #: Hz), where the tyre deflects most, and leaves out the drift of the integrated wheel
-#: acceleration below it and the band edge above; the upper edge is at most 0.3 x the
-#: sample rate.
-TIRE_FIT_BAND = (3.0, 30.0)
+#: acceleration below it and, above, the frequencies where a rate from the samples errs
+#: (with tyre damping c_t = 300 N s/m on the virtual rig: k_t -0.5 % up to 20 Hz, -0.9 %
+#: up to 30 Hz). Its upper edge is at most 0.3 x the sample rate and at least
+#: :data:`TIRE_FIT_MIN_UPPER`.
+TIRE_FIT_BAND = (3.0, 20.0)
+
+#: Lowest upper edge of the tyre fit band [Hz] (a rig sampled below 50 Hz does not resolve
+#: the wheel hop: its tyre comes from the vehicle file).
+TIRE_FIT_MIN_UPPER = 15.0
 
 #: Periods of the fit band's lower edge a record must span for the tyre fit (the zero-phase
 #: filter's start and end transients last about one period).
@@ -519,28 +525,30 @@ def identify_tire(
     The wheel moves as z_u = z_s - s: z_s and z_s' are the second and first integrals of
     the cubic spline through z_s'' (``scipy.interpolate.CubicSpline``; the body's
     acceleration lies well below the Nyquist frequency, so this is far more accurate than
-    integrating the wheel's), s' the travel rate of :func:`identify_corner`, and the road
-    velocity the rig's (:func:`ridecast.rig.road_velocity`). The integrals' unknown initial
+    integrating the wheel's), s' and z_r' the rates of the splines through s and z_r (as in
+    :func:`identify_corner`). The integrals' unknown initial
     values, an accelerometer's offset and the random walk that integrating its noise makes
     lie below a few hertz, so both sides of the (linear) relation pass through the same
     zero-phase band-pass (:data:`TIRE_FIT_BAND`, 2nd-order Butterworth forward and
     backward), which keeps the relation and removes them; k_t and c_t are the bounded least
     squares (``scipy.optimize.lsq_linear``). On the virtual rig of the paper's car (200 Hz,
     10 s, 200 kN/m and no damping) k_t comes out 200.00 kN/m (residual 5e-6) and, with 2 %
-    noise on every channel, within 0.4 %, c_t within 4 N s/m.
+    noise on every channel, within about 0.5 %, c_t below 6 N s/m. With tyre damping the
+    road rate from the samples errs near the band's top (the virtual rig's road, sampled
+    from a finer profile, has content above the Nyquist frequency): c_t = 300 N s/m comes
+    out about 4 % high and k_t 0.5 % low.
     """
     from scipy import signal
     from scipy.interpolate import CubicSpline
     from scipy.optimize import lsq_linear
 
-    from ridecast.rig import road_velocity
-
     fs = 1.0 / float(time[1] - time[0])
     low, high = TIRE_FIT_BAND[0], min(TIRE_FIT_BAND[1], 0.3 * fs)
-    if not high > 2 * low:
+    if high < TIRE_FIT_MIN_UPPER:
         raise InputError(
-            f"rig record: a sample rate of {fs:g} Hz is too low to identify the tyre (the fit "
-            f"band is {TIRE_FIT_BAND[0]:g}-{TIRE_FIT_BAND[1]:g} Hz)"
+            f"rig record: a sample rate of {fs:g} Hz is too low to identify the tyre (it needs "
+            f"{TIRE_FIT_MIN_UPPER / 0.3:g} Hz to resolve the wheel hop up to "
+            f"{TIRE_FIT_MIN_UPPER:g} Hz)"
         )
     if time[-1] - time[0] < TIRE_FIT_CYCLES / low:
         raise InputError(
@@ -550,11 +558,9 @@ def identify_tire(
         )
     sections = signal.butter(2, (low, high), "bandpass", fs=fs, output="sos")
     body = CubicSpline(time, sprung_acc)
-    wheel_velocity = body.antiderivative(1)(time) - _travel_rate(time, travel)
+    wheel_velocity = body.antiderivative(1)(time) - _rate(time, travel)
     wheel_displacement = body.antiderivative(2)(time) - travel
-    design = np.column_stack(
-        [road - wheel_displacement, road_velocity(time, road) - wheel_velocity]
-    )
+    design = np.column_stack([road - wheel_displacement, _rate(time, road) - wheel_velocity])
     design = signal.sosfiltfilt(sections, design, axis=0)
     target = signal.sosfiltfilt(sections, tire_force)
     scale = np.linalg.norm(design, axis=0)
@@ -593,7 +599,7 @@ def _identified_vehicle(
             # the actuator's (the law correlates with the travel rate): take the passive
             # rates from the vehicle file and keep the rest, the actuator force.
             k, c = spec.spring_stiffness, spec.damping
-            rate = _travel_rate(records.time, record.travel)
+            rate = _rate(records.time, record.travel)
             residuals[index] = force + k * record.travel + c * rate
         elif not (k > 0 and c >= 0):
             problems.append(
@@ -602,7 +608,7 @@ def _identified_vehicle(
                 "suspension_force, or declare the corner active in rig.toml)"
             )
             continue
-        unsprung_mass = record.unsprung_mass or spec.unsprung_mass
+        unsprung_mass = spec.unsprung_mass if record.unsprung_mass is None else record.unsprung_mass
         tire_force = force + unsprung_mass * record.unsprung_acc
         try:
             tire = identify_tire(

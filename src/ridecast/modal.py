@@ -19,6 +19,7 @@ undamped natural frequency.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.linalg
@@ -40,7 +41,8 @@ class Mode:
     damped_frequency_hz : w_d / (2 pi); 0 for an overdamped (real) mode. [Hz]
     damping_ratio : zeta. [-]
     undamped_frequency_hz : frequency of the undamped normal mode (K phi = w^2 M phi) this
-        mode pairs with (module docstring); None for a real root left unpaired. [Hz]
+        mode pairs with (module docstring); None for a real root left unpaired, and for a
+        statically unstable model. Nominal only under strongly non-proportional damping. [Hz]
     dominant_dof : the DOF with the largest share of the mode's kinetic energy (for a
         symmetric pair, such as the in- and anti-phase wheel hop of one axle, the two shares
         are near equal and the pick between them is arbitrary: see ``energy_share``).
@@ -83,21 +85,33 @@ def modes(model: LinearModel) -> list[Mode]:
             continue  # each complex pair once
         shape = vector[:n]
         roots.append((value, shape.real if is_real else shape, is_real))
-    # Pair each damped mode with an undamped normal mode by the mass-weighted MAC.
-    undamped, normal = normal_modes(model)
-    mass = model.mass_matrix
-    shapes = np.column_stack([shape for _, shape, _ in roots])
-    cross = np.abs(shapes.conj().T @ mass @ normal) ** 2
-    norms = np.real(np.einsum("ij,ik,kj->j", shapes.conj(), mass, shapes))
-    assurance = cross / (norms[:, None] * np.einsum("ij,ik,kj->j", normal, mass, normal))
-    rows, columns = linear_sum_assignment(-assurance)
-    paired = dict(zip(rows.tolist(), undamped[columns].tolist(), strict=True))
+    paired = _pair_with_normal_modes(model, roots, linear_sum_assignment)
     out = [
         _mode(model, value, shape, is_real, paired.get(index))
         for index, (value, shape, is_real) in enumerate(roots)
     ]
     out.sort(key=lambda mode: (mode.natural_frequency_hz, mode.damping_ratio))
     return out
+
+
+def _pair_with_normal_modes(model: LinearModel, roots: list, assign: Any) -> dict[int, float]:
+    """{root index: undamped frequency [Hz]}: each root paired one-to-one with the undamped
+    normal mode of the largest mass-weighted MAC, oscillating roots first (a real root only
+    takes a normal mode no oscillating root pairs with). Empty for a statically unstable
+    model (no undamped normal modes)."""
+    try:
+        undamped, normal = normal_modes(model)
+    except InputError:
+        return {}
+    mass = model.mass_matrix
+    shapes = np.column_stack([shape for _, shape, _ in roots])
+    cross = np.abs(shapes.conj().T @ mass @ normal) ** 2
+    norms = np.real(np.einsum("ij,ik,kj->j", shapes.conj(), mass, shapes))
+    assurance = cross / (norms[:, None] * np.einsum("ij,ik,kj->j", normal, mass, normal))
+    # MAC lies in [0, 1]: a penalty of 2 puts every oscillating root ahead of every real one.
+    is_real = np.array([real for _, _, real in roots])
+    rows, columns = assign(-(assurance - 2.0 * is_real[:, None]))
+    return dict(zip(rows.tolist(), undamped[columns].tolist(), strict=True))
 
 
 def _mode(

@@ -308,10 +308,11 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "") -> Vehicle:
     :class:`~ridecast.errors.VehicleError` whose lines read ``field = value: rule``.
     """
     problems: list[str] = []
+    unknown_keys: list[str] = []  # reported, but they do not stop the value checks
     known_top = {"name", "description", "body", "seat", "corners"}
     for key in data:
         if key not in known_top:
-            problems.append(f"{key}: unknown key (allowed: {', '.join(sorted(known_top))})")
+            unknown_keys.append(f"{key}: unknown key (allowed: {', '.join(sorted(known_top))})")
     name = data.get("name")
     if not isinstance(name, str) or not name.strip():
         problems.append(f"name = {name!r}: must be a non-empty string")
@@ -323,13 +324,13 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "") -> Vehicle:
 
     body_fields = [f.name for f in dataclasses.fields(Body)]
     body_table = _table(data, "body", problems, required=True)
-    problems += _unknown_keys("body", body_table, body_fields)
+    unknown_keys += _unknown_keys("body", body_table, body_fields)
     problems += [f"body.{k}: missing" for k in body_fields if k not in body_table]
 
     seat_table = _table(data, "seat", problems, required=False)
     seat_fields = [f.name for f in dataclasses.fields(Seat)]
     if seat_table is not None:
-        problems += _unknown_keys("seat", seat_table, seat_fields)
+        unknown_keys += _unknown_keys("seat", seat_table, seat_fields)
         problems += [f"seat.{k}: missing" for k in seat_fields if k not in seat_table]
 
     corner_fields = [f.name for f in dataclasses.fields(Corner)]
@@ -343,7 +344,7 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "") -> Vehicle:
         elif not isinstance(value, dict):
             problems.append(f"corners.{key} = {value!r}: must be a table")
         else:
-            problems += _unknown_keys(f"corners.{key}", value, corner_fields)
+            unknown_keys += _unknown_keys(f"corners.{key}", value, corner_fields)
 
     merged: dict[str, dict[str, Any]] = {}
     where: dict[str, str] = {}
@@ -367,8 +368,8 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "") -> Vehicle:
 
     # Unknown keys do not stop the value checks (so that one run reports every problem);
     # anything missing or malformed does.
-    if any("unknown key" not in problem for problem in problems):
-        raise VehicleError([f"vehicle file {source or name!r}:", *problems])
+    if problems:
+        raise VehicleError([f"vehicle file {source or name!r}:", *unknown_keys, *problems])
 
     vehicle = Vehicle(
         name=name,
@@ -380,7 +381,7 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "") -> Vehicle:
         corners={c: _make_corner(merged[c]) for c in CORNERS},
         source=source,
     )
-    problems += _check_values(vehicle, where)
+    problems = unknown_keys + _check_values(vehicle, where)
     if problems:
         raise VehicleError([f"vehicle file {source or name!r}:", *problems])
     return vehicle

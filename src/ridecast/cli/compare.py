@@ -82,8 +82,13 @@ def split_controllers(text: str) -> list[str]:
     return specs
 
 
+#: Arrays of n_time doubles per realisation at the peak of a comparison (the default five
+#: laws measured 92): for the memory check.
+COMPARE_ARRAYS_PER_REALIZATION = 100
+
+
 def _check(args: argparse.Namespace) -> list[str]:
-    problems = check_road_options(args)
+    problems = check_road_options(args, COMPARE_ARRAYS_PER_REALIZATION)
     if args.f_max is not None and not (math.isfinite(args.f_max) and args.f_max > 0):
         problems.append(f"--f-max {args.f_max!r}: must be a finite number > 0 [N]")
     if args.f_min is not None and not (math.isfinite(args.f_min) and args.f_min >= 0):

@@ -91,8 +91,12 @@ def add_road_options(
         )
 
 
-def check_road_options(args: argparse.Namespace) -> list[str]:
-    """Every problem with the options of :func:`add_road_options` (empty: all good)."""
+def check_road_options(
+    args: argparse.Namespace, arrays_per_realization: int | None = None
+) -> list[str]:
+    """Every problem with the options of :func:`add_road_options` (empty: all good), and a
+    run too large for the memory available (``arrays_per_realization`` arrays of n_time
+    doubles per realisation at the run's peak; default :data:`ARRAYS_PER_REALIZATION`)."""
     problems = []
     for name, unit in (("speed", "m/s"), ("duration", "s"), ("dt", "s")):
         value = getattr(args, name)
@@ -118,7 +122,8 @@ def check_road_options(args: argparse.Namespace) -> list[str]:
     if realizations < 1:
         problems.append(f"--realizations {realizations!r}: must be >= 1")
     if not problems:
-        problems += _memory_problems(realizations, args.duration / args.dt + 1)
+        arrays = arrays_per_realization or ARRAYS_PER_REALIZATION
+        problems += _memory_problems(realizations, args.duration / args.dt + 1, arrays)
     if args.road_file is not None and realizations != 1:
         problems.append("--realizations: a road file is one road; use 1")
     if args.road_file is not None and args.seed is not None:
@@ -129,7 +134,7 @@ def check_road_options(args: argparse.Namespace) -> list[str]:
 
 
 #: Arrays of n_time doubles per realisation a run holds at its peak, for the memory check:
-#: 16 wheel inputs and up to 30 output channels.
+#: 16 wheel inputs and up to 30 output channels (``simulate`` measured 42).
 ARRAYS_PER_REALIZATION = 46
 
 
@@ -145,10 +150,10 @@ def _available_memory() -> float | None:
     return None
 
 
-def _memory_problems(realizations: int, n_time: float) -> list[str]:
+def _memory_problems(realizations: int, n_time: float, arrays: int) -> list[str]:
     """A run that cannot fit in memory, said before it starts (not after minutes of work)."""
     available = _available_memory()
-    needed = 8.0 * ARRAYS_PER_REALIZATION * realizations * n_time
+    needed = 8.0 * arrays * realizations * n_time
     if available is None or needed <= available:
         return []
     return [
