@@ -297,6 +297,17 @@ def _weighting_filter_cached(name: str, fs: float) -> NDArray[np.float64]:
     return out
 
 
+@functools.lru_cache(maxsize=64)
+def _steady_state(name: str, fs: float) -> NDArray[np.float64]:
+    """``scipy.signal.sosfilt_zi`` of the weighting filter: its state for a unit constant
+    input (cached: it costs more than filtering one short record)."""
+    from scipy import signal
+
+    steady = signal.sosfilt_zi(_weighting_filter_cached(name, fs))
+    steady.flags.writeable = False
+    return steady
+
+
 def _as_signal(values: ArrayLike, field: str = "signal") -> NDArray[np.float64]:
     if np.iscomplexobj(values):
         raise InputError(f"{field}: must be real numbers, not complex")
@@ -360,7 +371,8 @@ def weight_signal(
     if method == "filter":
         sections = weighting_filter(weighting, fs)
         # (n_sections, ..., 2): the steady state for a constant input, times the mean.
-        start = signal.sosfilt_zi(sections).reshape(len(sections), *([1] * (x.ndim - 1)), 2)
+        steady = _steady_state(weighting, fs)
+        start = steady.reshape(len(sections), *([1] * (x.ndim - 1)), 2)
         start = start * np.mean(x, axis=-1, keepdims=True)
         return signal.sosfilt(sections, x, axis=-1, zi=start)[0]
     if method == "fft":
