@@ -336,6 +336,9 @@ def test_tyre_damping_a_slow_rig_and_a_short_record(paper_car_case):
         for fit in result.details["identified_corners"].values()
     )
     assert any("too short" in w for w in result.details["warnings"])
+    import json
+
+    json.dumps(result.details, allow_nan=False)  # not identified is null, not NaN
 
 
 def test_identify_tire_survives_noise_and_an_accelerometer_offset(paper_car_case):

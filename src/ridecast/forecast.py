@@ -522,21 +522,20 @@ def identify_tire(
     dict: ``tire_stiffness`` k_t [N/m], ``tire_damping`` c_t [N s/m] (both >= 0) and
     ``relative_rms_residual`` of the fit in its band.
 
-    The wheel moves as z_u = z_s - s: z_s and z_s' are the second and first integrals of
-    the cubic spline through z_s'' (``scipy.interpolate.CubicSpline``; the body's
-    acceleration lies well below the Nyquist frequency, so this is far more accurate than
-    integrating the wheel's), s' and z_r' the rates of the splines through s and z_r (as in
-    :func:`identify_corner`). The integrals' unknown initial
-    values, an accelerometer's offset and the random walk that integrating its noise makes
-    lie below a few hertz, so both sides of the (linear) relation pass through the same
-    zero-phase band-pass (:data:`TIRE_FIT_BAND`, 2nd-order Butterworth forward and
-    backward), which keeps the relation and removes them; k_t and c_t are the bounded least
-    squares (``scipy.optimize.lsq_linear``). On the virtual rig of the paper's car (200 Hz,
-    10 s, 200 kN/m and no damping) k_t comes out 200.00 kN/m (residual 5e-6) and, with 2 %
-    noise on every channel, within about 0.5 %, c_t below 6 N s/m. With tyre damping the
-    road rate from the samples errs near the band's top (the virtual rig's road, sampled
-    from a finer profile, has content above the Nyquist frequency): c_t = 300 N s/m comes
-    out about 4 % high and k_t 0.5 % low.
+    The wheel moves as z_u = z_s - s: z_s and z_s' are the second and first integrals of the
+    cubic spline through z_s'' (``scipy.interpolate.CubicSpline``; the body's acceleration lies
+    well below the Nyquist frequency, so this is far more accurate than integrating the
+    wheel's), s' and z_r' the rates of the splines through s and z_r (as in
+    :func:`identify_corner`). The integrals' unknown initial values, an accelerometer's offset
+    and the random walk that integrating its noise makes lie below a few hertz, so both sides of
+    the (linear) relation pass through the same zero-phase band-pass (:data:`TIRE_FIT_BAND`,
+    2nd-order Butterworth forward and backward), which keeps the relation and removes them; k_t
+    and c_t are the bounded least squares (``scipy.optimize.lsq_linear``). On the virtual rig of
+    the paper's car (200 Hz, 10 s, 200 kN/m and no damping) k_t comes out 200.00 kN/m (residual
+    5e-6) and, with 2 % noise on every channel, within about 0.5 %, c_t below 6 N s/m. With tyre
+    damping the road rate from the samples errs near the band's top (the virtual rig's road,
+    sampled from a finer profile, has content above the Nyquist frequency): c_t = 300 N s/m
+    comes out about 4 % high and k_t 0.5 % low.
     """
     from scipy import signal
     from scipy.interpolate import CubicSpline
@@ -614,12 +613,17 @@ def _identified_vehicle(
             tire = identify_tire(
                 records.time, record.road, record.sprung_acc, record.travel, tire_force
             )
-        except InputError as error:
-            tire = {"tire_stiffness": 0.0, "tire_damping": 0.0, "error": str(error)}
-            tire["relative_rms_residual"] = float("nan")
+        except InputError as error:  # not identified (JSON: null)
+            tire = {"tire_stiffness": None, "tire_damping": None, "relative_rms_residual": None}
+            tire["error"] = str(error)
         changes = {"spring_stiffness": k, "damping": c, "unsprung_mass": unsprung_mass}
         tire_source = "rig"
-        if tire["tire_stiffness"] > 0 and tire["relative_rms_residual"] < TIRE_FIT_RESIDUAL:
+        fitted = tire["tire_stiffness"] is not None
+        if (
+            fitted
+            and tire["tire_stiffness"] > 0
+            and tire["relative_rms_residual"] < TIRE_FIT_RESIDUAL
+        ):
             changes["tire_stiffness"] = tire["tire_stiffness"]
             changes["tire_damping"] = tire["tire_damping"]
             difference = tire["tire_stiffness"] / spec.tire_stiffness - 1
