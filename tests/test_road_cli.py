@@ -100,6 +100,8 @@ def test_plot_and_text_summary(main, tmp_path, capsys):
         (["road", "--class", "C", "--method", "filter", "--waviness", "3"], "w = 2"),
         (["road", "--input", "missing.csv"], "not found"),
         (["road", "--input", "x.csv", "--class", "C"], "applies only"),
+        # Options with defaults are told apart from given ones (they were silently ignored).
+        (["road", "--input", "x.csv", "--dx", "1", "--method", "filter"], "--dx, --method apply"),
     ],
 )
 def test_bad_input_exits_2_without_traceback(main, capsys, argv, words):

@@ -27,35 +27,35 @@ def register(subparsers) -> None:
     )
     source.add_argument("--waviness", type=float, default=2.0, metavar="W", help="w (default 2)")
     source.add_argument(
-        "--length", type=float, default=1000.0, metavar="M", help="length [m] (default 1000)"
+        "--length", type=float, default=None, metavar="M", help="length [m] (default 1000)"
     )
     source.add_argument(
-        "--dx", type=float, default=0.05, metavar="M", help="spacing [m] (default 0.05)"
+        "--dx", type=float, default=None, metavar="M", help="spacing [m] (default 0.05)"
     )
     source.add_argument(
         "--track-width",
         type=float,
-        default=1.6,
+        default=None,
         metavar="M",
         help="track width B [m] (default 1.6)",
     )
     source.add_argument(
         "--correlation",
         choices=("isotropic", "full", "independent"),
-        default="isotropic",
+        default=None,
         help="left/right tracks: isotropic coherence (Dodds & Robson), identical, or independent",
     )
     source.add_argument(
         "--method",
         choices=("harmonic", "filter"),
-        default="harmonic",
+        default=None,
         help="harmonic superposition (default) or first-order shaping filter (w = 2)",
     )
     source.add_argument(
         "--band",
         type=float,
         nargs=2,
-        default=(0.011, 2.83),
+        default=None,
         metavar=("LOW", "HIGH"),
         help="spatial band [cycles/m] (default 0.011 2.83, ISO 8608's octave bands)",
     )
@@ -69,6 +69,17 @@ def register(subparsers) -> None:
     output.add_argument("--plot", metavar="PNG", help="plot the PSD against the ISO 8608 classes")
     parser.set_defaults(func=run)
 
+
+#: Options of a generated road only, with their defaults (None on the parser, so that
+#: --input can tell a given one from a default).
+GENERATION = {
+    "length": 1000.0,
+    "dx": 0.05,
+    "track_width": 1.6,
+    "correlation": "isotropic",
+    "method": "harmonic",
+    "band": (0.011, 2.83),
+}
 
 #: File name endings matplotlib's default (Agg) backend writes.
 PLOT_FORMATS = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".tif", ".tiff", ".webp", ".eps", ".ps")
@@ -89,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
     if args.input:
         given = [
             name
-            for name in ("road_class", "gd0", "lateral_class", "lateral_gd0", "seed")
+            for name in ("road_class", "gd0", "lateral_class", "lateral_gd0", "seed", *GENERATION)
             if getattr(args, name) is not None
         ]
         if given:
@@ -104,6 +115,9 @@ def run(args: argparse.Namespace) -> int:
         header = {"source": args.input}
         target = None
     else:
+        for name, default in GENERATION.items():
+            if getattr(args, name) is None:
+                setattr(args, name, default)
         if args.road_class is None and args.gd0 is None:
             raise InputError("give --class A..H (or --gd0), or --input FILE")
         road_class = check_road_class(args.road_class) if args.road_class else None
