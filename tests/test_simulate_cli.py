@@ -135,6 +135,14 @@ def test_road_file(tmp_path, capsys, wu2020):
     assert "front_travel" in json.loads(capsys.readouterr().out)["metrics"]
     # Profile too short for 10 s at 15 m/s (needs 152.6 m): a clear error, status 2.
     assert run(["--road-file", str(path), "--speed", "15", "--duration", "10"]) == 2
+    # Lateral tracks in the file: used by full14, named as unused by the others.
+    lateral = road.iso8608_profile("C", 120.0, 0.05, seed=4, lateral_class="A")
+    lateral.to_csv(path)
+    capsys.readouterr()
+    for model, warned in (("full8", True), ("full14", False)):
+        argv = ["--model", model, "--road-file", str(path), "--duration", "2", "--json"]
+        assert run(argv) == 0
+        assert ("lateral tracks are not used by full8" in capsys.readouterr().err) == warned
 
 
 @pytest.mark.parametrize(
