@@ -179,6 +179,15 @@ BAD_FILES = {
         "corners.front.roll_center_height = 0.9: must be <= body.cg_height",
     ),
     "no name": (('name = "example"', ""), "name = None: must be a non-empty string"),
+    # Magnitudes beyond any road vehicle: the arithmetic overflowed (0 Hz modes, NaN %).
+    "absurd spring": (
+        ("spring_stiffness = 20000.0", "spring_stiffness = 1e308"),
+        "spring_stiffness = 1e+308: outside 0..1e+13 N/m, beyond any road vehicle",
+    ),
+    "absurd inertia": (
+        ("pitch_inertia = 2130.0", "pitch_inertia = 1e-300"),
+        "body.pitch_inertia = 1e-300: outside 0.001..1e+08 kg m^2",
+    ),
     "not toml": (("[body]", "[body"), "not valid TOML"),
     "body not a table": (
         ("[body]\nmass = 1182.0", "body = 3\n[bodyx]\nmass = 1182.0"),

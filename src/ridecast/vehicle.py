@@ -244,6 +244,30 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
+#: Magnitudes no road vehicle's parameter reaches, by the field's kind (its name's ending):
+#: (lowest nonzero, highest) in SI; masses and inertias are divided by, so they have a floor. Beyond them a value is a unit slip or a typo, and the
+#: models' arithmetic overflows (a 1e308 N/m spring gave 0 Hz modes, a 1e-300 kg m^2
+#: inertia NaN decoupling measures).
+_MAGNITUDES = {
+    "mass": (1e-3, 1e6, "kg"),
+    "inertia": (1e-3, 1e8, "kg m^2"),
+    "stiffness": (0.0, 1e13, "N/m"),
+    "damping": (0.0, 1e10, "N s/m"),
+}
+_LENGTH = (0.0, 100.0, "m")
+
+
+def _magnitude(where: str, value: float) -> list[str]:
+    kind = next((k for k in _MAGNITUDES if where.endswith(k)), None)
+    low, high, unit = _MAGNITUDES[kind] if kind else _LENGTH
+    if value != 0 and not low <= abs(value) <= high:
+        return [
+            f"{where} = {value!r}: outside {low:g}..{high:g} {unit}, beyond any road vehicle "
+            "(check the units)"
+        ]
+    return []
+
+
 def _check_number(where: str, value: Any, rule: tuple) -> list[str]:
     if not _is_number(value):
         return [f"{where} = {value!r}: must be a number"]
@@ -252,7 +276,7 @@ def _check_number(where: str, value: Any, rule: tuple) -> list[str]:
     predicate, text = rule
     if not predicate(value):
         return [f"{where} = {value!r}: {text}"]
-    return []
+    return _magnitude(where, value)
 
 
 def _check_values(vehicle: Vehicle, where: dict[str, str] | None = None) -> list[str]:
