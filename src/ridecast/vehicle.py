@@ -245,9 +245,9 @@ def _is_number(value: Any) -> bool:
 
 
 #: Magnitudes no road vehicle's parameter reaches, by the field's kind (its name's ending):
-#: (lowest nonzero, highest) in SI; masses and inertias are divided by, so they have a floor. Beyond them a value is a unit slip or a typo, and the
-#: models' arithmetic overflows (a 1e308 N/m spring gave 0 Hz modes, a 1e-300 kg m^2
-#: inertia NaN decoupling measures).
+#: (lowest nonzero, highest) in SI; masses and inertias are divided by, so they have a
+#: floor. Beyond them a value is a unit slip or a typo, and the models' arithmetic overflows
+#: (a 1e308 N/m spring gave 0 Hz modes, a 1e-300 kg m^2 inertia NaN decoupling measures).
 _MAGNITUDES = {
     "mass": (1e-3, 1e6, "kg"),
     "inertia": (1e-3, 1e8, "kg m^2"),
