@@ -251,9 +251,8 @@ def run_case_study(
         full[name], full14[name] = extra["full8"], extra["full14"]
         say(f"{name}: forecasts ({', '.join(FORECAST_METHODS)}) and their errors")
         # The assembly forecast is given no control law: for active corners it replays the
-        # rig's actuator force open loop. With the law given it would simulate the full car
-        # under that law with the vehicle's corners -- the reference itself (0 error by
-        # construction), which says nothing about the method.
+        # rig's actuator force open loop, what a rig record alone allows. (Given the law,
+        # `ridecast forecast --controller` closes the loop on the assembled car.)
         forecasts[name] = {
             method: fc.forecast(rigs[name], vehicle, method) for method in FORECAST_METHODS
         }

@@ -393,7 +393,8 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
         "<h2>Forecast errors</h2><p>Relative RMS error of each forecast from the rig records "
         "against the direct full-vehicle (8-DOF) simulation on the same wheel inputs, %. For the "
         "active corners the assembly forecast is not given the control law: it replays the rig's "
-        "actuator force open loop (given the law, it would be the reference itself).</p>"
+        "actuator force open loop (given the law, <code>ridecast forecast --controller</code> "
+        "closes the loop on the assembled car instead).</p>"
     )
     for configuration in CONFIGURATIONS:
         parts.append(f"<h3>{configuration}</h3>")
