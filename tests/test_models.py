@@ -71,6 +71,7 @@ def _energies(vehicle: Vehicle, seat: bool, lateral: bool):
                 link = side - q[f"{c}_wheel_lateral"]
                 if rate:
                     total += spec.suspension_lateral_damping * link**2
+                    total += spec.tire_lateral_damping * q[f"{c}_wheel_lateral"] ** 2
                 else:
                     total += spec.suspension_lateral_stiffness * link**2
                     total += spec.tire_lateral_stiffness * q[f"{c}_wheel_lateral"] ** 2
@@ -151,8 +152,11 @@ RTOL = 1e-6
     [("full7", False, False), ("full8", True, False), ("full14", True, True)],
 )
 def test_full_car_matrices_match_energy_derivation(asymmetric_vehicle, name, seat, lateral):
-    model = models.build(asymmetric_vehicle, name)
-    mass, damping, stiffness = _reference_matrices(asymmetric_vehicle, model.dofs, seat, lateral)
+    vehicle = asymmetric_vehicle
+    if lateral:  # every damping term in play, the tyres' lateral (slip) damping too
+        vehicle = replace_corners(vehicle, tire_lateral_damping=2500.0)
+    model = models.build(vehicle, name)
+    mass, damping, stiffness = _reference_matrices(vehicle, model.dofs, seat, lateral)
     np.testing.assert_allclose(model.mass_matrix, mass, rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(model.damping_matrix, damping, rtol=1e-12, atol=1e-7)
     np.testing.assert_allclose(model.stiffness_matrix, stiffness, rtol=1e-12, atol=1e-5)
@@ -565,3 +569,21 @@ def test_full14_roll_mode_is_the_textbook_roll_axis_mode(wu2020):
         np.sqrt(roll_stiffness / (b.roll_inertia + b.mass * lever**2)) / (2 * np.pi)
         > 1.04 * expected
     )
+
+
+def test_tire_lateral_damping_damps_lateral_and_yaw_and_enters_the_force(wu2020):
+    # A rolling tyre's slip resists sideways motion like a damper of ~C_alpha / v (60 kN/rad
+    # at 20 m/s: 3 kN s/m). Without it full14's lateral and yaw modes keep only the
+    # linkages' damping (4 % and 3 %); with it, about 21 % and 32 %. The lateral tyre
+    # force is k (y_r - y_w) + c (y_r' - y_w').
+    def ratio(vehicle, dof):
+        return next(m for m in modes(models.full14(vehicle)) if m.dominant_dof == dof)
+
+    damped = replace_corners(wu2020, tire_lateral_damping=3000.0)
+    for dof in ("lateral", "yaw"):
+        assert ratio(wu2020, dof).damping_ratio < 0.05
+        assert ratio(damped, dof).damping_ratio > 0.15
+    ss = models.full14(damped).state_space()
+    row = ss.outputs.index("front_left_tire_lateral_force")
+    assert ss.C[row, ss.states.index("front_left_wheel_lateral_velocity")] == -3000.0
+    assert ss.D[row, ss.inputs.index("front_left_road_lateral_velocity")] == 3000.0

@@ -481,13 +481,15 @@ def full_car(vehicle: Vehicle, seat: bool = False, lateral: bool = False) -> Lin
             asm.add_element(
                 f"{corner}_tire_lateral",
                 spec.tire_lateral_stiffness,
-                0.0,
+                spec.tire_lateral_damping,
                 {wheel_lateral: 1.0},
                 {road_lateral: 1.0},
             )
             outputs[f"{corner}_tire_lateral_force"] = Output(
                 displacement={wheel_lateral: -spec.tire_lateral_stiffness},
+                velocity={wheel_lateral: -spec.tire_lateral_damping},
                 road={road_lateral: spec.tire_lateral_stiffness},
+                road_velocity={road_lateral: spec.tire_lateral_damping},
             )
     if lateral:
         # Each corner's roll centre carries its static share of the body weight (lever rule

@@ -125,6 +125,9 @@ class Corner:
     suspension_lateral_stiffness : lateral stiffness of the linkage, body to wheel. [N/m]
     suspension_lateral_damping : lateral damping of the linkage. [N s/m]
     roll_center_height : height above ground where the lateral forces act on the body. [m]
+    tire_lateral_damping : tyre lateral damping (14-DOF model); a rolling tyre resists
+        sideways motion through its slip angle like a damper of about C_alpha / v (cornering
+        stiffness over speed: 60 kN/rad at 20 m/s gives 3 kN s/m). [N s/m]
     """
 
     unsprung_mass: float
@@ -136,6 +139,7 @@ class Corner:
     suspension_lateral_stiffness: float = 2.0e5
     suspension_lateral_damping: float = 2.0e3
     roll_center_height: float = 0.1
+    tire_lateral_damping: float = 0.0
 
     def __post_init__(self) -> None:
         if self.tire_lateral_stiffness is None:
@@ -236,6 +240,7 @@ _CORNER_RULES = {
     "suspension_lateral_stiffness": _POSITIVE,
     "suspension_lateral_damping": _NON_NEGATIVE,
     "roll_center_height": _NON_NEGATIVE,
+    "tire_lateral_damping": _NON_NEGATIVE,
 }
 _CORNER_REQUIRED = ("unsprung_mass", "spring_stiffness", "damping", "tire_stiffness")
 
