@@ -115,7 +115,7 @@ from numpy.typing import NDArray
 
 from ridecast.errors import InputError
 from ridecast.names import FORECAST_METHODS
-from ridecast.rig import RigRecords, _lsim
+from ridecast.rig import RigRecords, _lsim, spline_rate
 from ridecast.vehicle import CORNERS, PAPER_CORNER_INDEX, Vehicle
 
 METHODS = FORECAST_METHODS
@@ -429,13 +429,6 @@ def _forces(records: RigRecords, vehicle: Vehicle) -> dict[str, NDArray[np.float
     return channels
 
 
-def _rate(time: NDArray[np.float64], values: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Rate of a sampled signal: derivative of the not-a-knot cubic spline through it."""
-    from scipy.interpolate import CubicSpline
-
-    return CubicSpline(time, values).derivative()(time)
-
-
 def _forecast_channels(outputs: dict[str, NDArray[np.float64]]) -> dict[str, NDArray[np.float64]]:
     """The forecast's channels out of a full-car simulation's outputs."""
     names = [*BODY_CHANNELS, "seat_acc", *(f"{corner}_body_acc" for corner in CORNERS)]
@@ -461,7 +454,7 @@ def identify_corner(
     the order of (omega dt)^4 / 100 inside the record: 1e-4 at 10 Hz and 200 Hz sampling;
     plain central differences would give (omega dt)^2 / 6 = 1.6 % there and bias c).
     """
-    rate = _rate(time, travel)
+    rate = spline_rate(time, travel)
     design = np.column_stack([-travel, -rate])
     scale = np.linalg.norm(design, axis=0)
     if np.any(scale == 0):
@@ -557,9 +550,9 @@ def identify_tire(
         )
     sections = signal.butter(2, (low, high), "bandpass", fs=fs, output="sos")
     body = CubicSpline(time, sprung_acc)
-    wheel_velocity = body.antiderivative(1)(time) - _rate(time, travel)
+    wheel_velocity = body.antiderivative(1)(time) - spline_rate(time, travel)
     wheel_displacement = body.antiderivative(2)(time) - travel
-    design = np.column_stack([road - wheel_displacement, _rate(time, road) - wheel_velocity])
+    design = np.column_stack([road - wheel_displacement, spline_rate(time, road) - wheel_velocity])
     design = signal.sosfiltfilt(sections, design, axis=0)
     target = signal.sosfiltfilt(sections, tire_force)
     scale = np.linalg.norm(design, axis=0)
@@ -598,7 +591,7 @@ def _identified_vehicle(
             # the actuator's (the law correlates with the travel rate): take the passive
             # rates from the vehicle file and keep the rest, the actuator force.
             k, c = spec.spring_stiffness, spec.damping
-            rate = _rate(records.time, record.travel)
+            rate = spline_rate(records.time, record.travel)
             residuals[index] = force + k * record.travel + c * rate
         elif not (k > 0 and c >= 0):
             problems.append(
