@@ -381,3 +381,14 @@ def test_block_run_equals_separate_runs(vehicle):
         for channel, values in alone.items():
             scale = max(float(np.max(np.abs(values))), 1e-12)
             assert np.max(np.abs(block[name][channel] - values)) <= 1e-9 * scale, channel
+
+
+def test_road_velocity_is_fourth_order_accurate():
+    # The spline derivative of 200 Hz samples of a sine: 5e-5 at 10 Hz, 0.5 % at 30 Hz
+    # (numpy.gradient's central differences: 1.6 % and 14 % low). Bounds 1e-4 and 0.6 %.
+    time = np.arange(2000) * 0.005
+    for frequency, bound in ((10.0, 1e-4), (30.0, 6e-3)):
+        omega = 2 * np.pi * frequency
+        velocity = rig.road_velocity(time, np.sin(omega * time))
+        error = np.abs(velocity - omega * np.cos(omega * time))[10:-10].max() / omega
+        assert error < bound, frequency
