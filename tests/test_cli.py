@@ -75,3 +75,18 @@ def test_unknown_option_shows_the_sub_command_usage(capsys):
     err = capsys.readouterr().err
     assert err.startswith("usage: ridecast rig")
     assert "unrecognized arguments: --model full8" in err
+
+
+def test_memory_check_counts_what_each_command_holds(monkeypatch):
+    # 1 GB available, 10 s at 1 kHz: simulate holds ~46 arrays of 10 001 doubles per
+    # realisation (up to 271 realisations fit), compare with its five laws ~100 (124 fit).
+    from ridecast.cli import compare, options
+
+    monkeypatch.setattr(options, "_available_memory", lambda: 1e9)
+    parser = build_parser()
+    road = ["--road", "iso8608:C", "--realizations", "200"]
+    simulate_args = parser.parse_args(["simulate", *road])
+    compare_args = parser.parse_args(["compare", *road])
+    assert options.check_road_options(simulate_args) == []
+    problems = compare._check(compare_args)
+    assert len(problems) == 1 and "GB available" in problems[0]

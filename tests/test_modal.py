@@ -88,7 +88,7 @@ def test_a_statically_unstable_car_still_shows_its_modes(wu2020):
     soft = soft.replace(body=dataclasses.replace(soft.body, cg_height=0.9))
     found = modes(models.full14(soft))
     assert all(m.undamped_frequency_hz is None for m in found)
-    assert any(m.damped_frequency_hz == 0.0 and m.damping_ratio == 1.0 for m in found)
+    assert any(m.damped_frequency_hz == 0.0 and m.damping_ratio == -1.0 for m in found)
     eigenvalues = np.linalg.eigvals(models.full14(soft).state_space().A)
     assert eigenvalues.real.max() > 0  # the premise: it is unstable
 

@@ -392,3 +392,15 @@ def test_road_velocity_is_fourth_order_accurate():
         velocity = rig.road_velocity(time, np.sin(omega * time))
         error = np.abs(velocity - omega * np.cos(omega * time))[10:-10].max() / omega
         assert error < bound, frequency
+
+
+def test_road_velocity_takes_batches_along_the_last_axis():
+    from ridecast.road import spline_rate
+
+    time = np.sort(np.random.default_rng(0).uniform(0.0, 1.0, 50))  # non-uniform too
+    values = np.random.default_rng(1).normal(size=(3, 4, 50))
+    batched = spline_rate(time, values)
+    for index in np.ndindex(3, 4):
+        np.testing.assert_allclose(batched[index], spline_rate(time, values[index]), rtol=1e-12)
+    # Two samples: the straight line's slope.
+    assert spline_rate([0.0, 2.0], [1.0, 5.0]) == pytest.approx([2.0, 2.0])

@@ -142,7 +142,7 @@ def test_road_file(tmp_path, capsys, wu2020):
     for model, warned in (("full8", True), ("full14", False)):
         argv = ["--model", model, "--road-file", str(path), "--duration", "2", "--json"]
         assert run(argv) == 0
-        assert ("lateral tracks are not used by full8" in capsys.readouterr().err) == warned
+        assert ("lateral tracks are not used" in capsys.readouterr().err) == warned
 
 
 @pytest.mark.parametrize(

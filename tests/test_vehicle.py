@@ -184,6 +184,10 @@ BAD_FILES = {
         ("spring_stiffness = 20000.0", "spring_stiffness = 1e308"),
         "spring_stiffness = 1e+308: outside 0..1e+13 N/m, beyond any road vehicle",
     ),
+    "absurd wheelbase": (
+        ("cg_to_front_axle = 1.1", "cg_to_front_axle = 1e-300"),
+        "body.cg_to_front_axle = 1e-300: outside 0.001..100 m",
+    ),
     "absurd inertia": (
         ("pitch_inertia = 2130.0", "pitch_inertia = 1e-300"),
         "body.pitch_inertia = 1e-300: outside 0.001..1e+08 kg m^2",

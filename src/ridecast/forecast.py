@@ -115,7 +115,8 @@ from numpy.typing import NDArray
 
 from ridecast.errors import InputError
 from ridecast.names import FORECAST_METHODS
-from ridecast.rig import RigRecords, _lsim, spline_rate
+from ridecast.rig import RigRecords, _lsim
+from ridecast.road import spline_rate
 from ridecast.vehicle import CORNERS, PAPER_CORNER_INDEX, Vehicle
 
 METHODS = FORECAST_METHODS

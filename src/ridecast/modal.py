@@ -4,8 +4,9 @@ Damped modes come from the eigenvalues of the state matrix A (``model.state_spac
 complex pair lambda = -zeta w_n +/- j w_n sqrt(1 - zeta^2) gives the natural frequency
 w_n = |lambda|, the damping ratio zeta = -Re(lambda) / |lambda| and the damped frequency
 w_d = |Im(lambda)| (as MATLAB's ``damp`` and python-control's ``damp`` define them). A real
-eigenvalue (an overdamped root) is reported as its own mode with w_n = |lambda|, w_d = 0 and
-zeta = 1, which marks the root as real; it is not the motion's damping ratio.
+eigenvalue is reported as its own mode with w_n = |lambda|, w_d = 0 and zeta = 1 (an
+overdamped root; it marks the root as real and is not the motion's damping ratio) or
+zeta = -1 (a diverging root: the model is unstable).
 
 Undamped normal modes solve K phi = w^2 M phi (:func:`normal_modes`). For one DOF, and for
 proportional damping, |lambda| is the undamped natural frequency; for a coupled, damped
@@ -39,7 +40,7 @@ class Mode:
     ----------
     natural_frequency_hz : w_n / (2 pi) = |lambda| / (2 pi). [Hz]
     damped_frequency_hz : w_d / (2 pi); 0 for an overdamped (real) mode. [Hz]
-    damping_ratio : zeta. [-]
+    damping_ratio : zeta = -Re(lambda) / |lambda|; for a real root 1, or -1 if it diverges. [-]
     undamped_frequency_hz : frequency of the undamped normal mode (K phi = w^2 M phi) this
         mode pairs with (module docstring); None for a real root left unpaired, and for a
         statically unstable model. Nominal only under strongly non-proportional damping. [Hz]
@@ -123,10 +124,8 @@ def _mode(
     energy_share = energy / energy.sum()
     dominant = int(np.argmax(energy_share))
     normalised = np.real(shape / shape[dominant])
-    if is_real:
-        damped, ratio = 0.0, 1.0
-    else:
-        damped, ratio = abs(value.imag) / (2 * np.pi), -value.real / magnitude
+    damped = 0.0 if is_real else abs(value.imag) / (2 * np.pi)
+    ratio = -value.real / magnitude  # a real root: 1 (decaying) or -1 (diverging)
     return Mode(
         natural_frequency_hz=float(magnitude / (2 * np.pi)),
         damped_frequency_hz=float(damped),

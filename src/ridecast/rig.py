@@ -799,22 +799,11 @@ def simulate_models(
     return out
 
 
-def spline_rate(time: ArrayLike, values: ArrayLike) -> NDArray[np.float64]:
-    """Rate of a sampled signal: the derivative of the not-a-knot cubic spline through the
-    samples, along the last axis. [unit of values / s]
-
-    Fourth-order accurate: at 30 Hz and 200 Hz sampling it errs by 0.5 % (at 10 Hz 5e-5),
-    where the second-order central differences of ``numpy.gradient`` are 14 % low (1.6 %).
-    """
-    from scipy.interpolate import CubicSpline
-
-    time = np.asarray(time, dtype=float)
-    return CubicSpline(time, np.asarray(values, dtype=float), axis=-1)(time, 1)
-
-
 def road_velocity(time: ArrayLike, road: ArrayLike) -> NDArray[np.float64]:
-    """Road (shaker) velocity from the sampled road (:func:`spline_rate`); it drives the
-    tyre damper. [m/s]"""
+    """Road (shaker) velocity from the sampled road (:func:`ridecast.road.spline_rate`); it
+    drives the tyre damper. [m/s]"""
+    from ridecast.road import spline_rate
+
     return spline_rate(time, road)
 
 
@@ -918,7 +907,7 @@ def virtual_rig(
     road
         Wheel inputs, shape (4, n_t), CORNERS order. [m]
     road_velocity_values
-        Their velocities (4, n_t) [m/s]; default finite differences.
+        Their velocities (4, n_t) [m/s]; default :func:`road_velocity` of ``road``.
     speed
         Road speed the inputs stand for (stored as metadata). [m/s]
     controller, controllers

@@ -260,11 +260,16 @@ _MAGNITUDES = {
     "damping": (0.0, 1e10, "N s/m"),
 }
 _LENGTH = (0.0, 100.0, "m")
+#: The CG's distances to the axles and wheels are divided by (wheelbase, track): a floor.
+_CG_DISTANCE = (1e-3, 100.0, "m")
 
 
 def _magnitude(where: str, value: float) -> list[str]:
     kind = next((k for k in _MAGNITUDES if where.endswith(k)), None)
-    low, high, unit = _MAGNITUDES[kind] if kind else _LENGTH
+    if kind:
+        low, high, unit = _MAGNITUDES[kind]
+    else:
+        low, high, unit = _CG_DISTANCE if ".cg_to_" in where else _LENGTH
     if value != 0 and not low <= abs(value) <= high:
         return [
             f"{where} = {value!r}: outside {low:g}..{high:g} {unit}, beyond any road vehicle "

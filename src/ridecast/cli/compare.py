@@ -142,7 +142,12 @@ def _format(value) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ridecast.cli.options import build_model, road_inputs, run_description
+    from ridecast.cli.options import (
+        build_model,
+        road_inputs,
+        run_description,
+        warn_unused_lateral,
+    )
     from ridecast.control import COMPARISON_ROWS, compare_controllers
     from ridecast.errors import InputError
 
@@ -152,6 +157,7 @@ def run(args: argparse.Namespace) -> int:
     controllers = controllers_from_args(args)
     model = build_model(args)
     inputs = road_inputs(args, model.vehicle)
+    warn_unused_lateral(inputs, model, "compare")
     results = compare_controllers(model, None, inputs, controllers)
     run_info = run_description(args, model, inputs.time, inputs.dt, inputs.n_realizations or 1)
     if args.json:

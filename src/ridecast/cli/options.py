@@ -122,7 +122,9 @@ def check_road_options(
     if realizations < 1:
         problems.append(f"--realizations {realizations!r}: must be >= 1")
     if not problems:
-        arrays = arrays_per_realization or ARRAYS_PER_REALIZATION
+        arrays = (
+            ARRAYS_PER_REALIZATION if arrays_per_realization is None else arrays_per_realization
+        )
         problems += _memory_problems(realizations, args.duration / args.dt + 1, arrays)
     if args.road_file is not None and realizations != 1:
         problems.append("--realizations: a road file is one road; use 1")
@@ -179,6 +181,20 @@ def road_inputs(args: argparse.Namespace, vehicle: Any):
         realizations=getattr(args, "realizations", 1),
         lateral_class=getattr(args, "lateral_road", None),
     )
+
+
+def warn_unused_lateral(inputs: Any, model: Any, command: str) -> None:
+    """Say on stderr when the road's lateral tracks go unused (a model without lateral DOFs)."""
+    import sys
+
+    if getattr(inputs, "lateral", None) is not None and not any(
+        name.endswith("_lateral") for name in model.road_inputs
+    ):
+        print(
+            f"ridecast {command}: warning: the road's lateral tracks are not used by "
+            f"{model.name} (only full14 has lateral DOFs)",
+            file=sys.stderr,
+        )
 
 
 def run_description(

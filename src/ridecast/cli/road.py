@@ -25,7 +25,7 @@ def register(subparsers) -> None:
         metavar="M3",
         help="degree of roughness G_d(n0) [m^3], overrides the class mean",
     )
-    source.add_argument("--waviness", type=float, default=2.0, metavar="W", help="w (default 2)")
+    source.add_argument("--waviness", type=float, default=None, metavar="W", help="w (default 2)")
     source.add_argument(
         "--length", type=float, default=None, metavar="M", help="length [m] (default 1000)"
     )
@@ -73,6 +73,7 @@ def register(subparsers) -> None:
 #: Options of a generated road only, with their defaults (None on the parser, so that
 #: --input can tell a given one from a default).
 GENERATION = {
+    "waviness": 2.0,
     "length": 1000.0,
     "dx": 0.05,
     "track_width": 1.6,

@@ -16,6 +16,7 @@ from ridecast.cli.options import (
     check_road_options,
     road_inputs,
     run_description,
+    warn_unused_lateral,
 )
 
 #: Runs with more samples (realisations x time steps) than this show a progress line.
@@ -201,14 +202,7 @@ def run(args: argparse.Namespace, controller: Any = None) -> int:
     progress = None
     try:
         inputs = road_inputs(args, model.vehicle)
-        if inputs.lateral is not None and not any(
-            name.endswith("_lateral") for name in model.road_inputs
-        ):
-            print(
-                f"ridecast simulate: warning: the road's lateral tracks are not used by "
-                f"{model.name} (only full14 has lateral DOFs)",
-                file=sys.stderr,
-            )
+        warn_unused_lateral(inputs, model, "simulate")
         # The controlled stepper costs ~100x more per sample than the linear recursion.
         threshold = PROGRESS_SAMPLES if controller is None else PROGRESS_SAMPLES // 100
         if not args.json and inputs.vertical.size // 4 > threshold:

@@ -54,6 +54,7 @@ from ridecast.road.wheels import (
     rig_pattern,
     road_wheel_inputs,
     sample_track,
+    spline_rate,
     wheel_inputs,
 )
 
@@ -99,6 +100,7 @@ __all__ = [
     "shaping_filter_track",
     "sine_road",
     "sine_signal",
+    "spline_rate",
     "step",
     "track_coherence",
     "wheel_inputs",
