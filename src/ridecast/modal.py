@@ -20,7 +20,6 @@ undamped natural frequency.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import scipy.linalg
@@ -74,8 +73,6 @@ class Mode:
 
 def modes(model: LinearModel) -> list[Mode]:
     """Damped modes of ``model``, sorted by natural frequency |lambda| / 2 pi."""
-    from scipy.optimize import linear_sum_assignment
-
     n = model.n_dofs
     eigenvalues, eigenvectors = scipy.linalg.eig(model.state_space().A)
     roots = []
@@ -86,7 +83,7 @@ def modes(model: LinearModel) -> list[Mode]:
             continue  # each complex pair once
         shape = vector[:n]
         roots.append((value, shape.real if is_real else shape, is_real))
-    paired = _pair_with_normal_modes(model, roots, linear_sum_assignment)
+    paired = _pair_with_normal_modes(model, roots)
     out = [
         _mode(model, value, shape, is_real, paired.get(index))
         for index, (value, shape, is_real) in enumerate(roots)
@@ -95,11 +92,13 @@ def modes(model: LinearModel) -> list[Mode]:
     return out
 
 
-def _pair_with_normal_modes(model: LinearModel, roots: list, assign: Any) -> dict[int, float]:
+def _pair_with_normal_modes(model: LinearModel, roots: list) -> dict[int, float]:
     """{root index: undamped frequency [Hz]}: each root paired one-to-one with the undamped
     normal mode of the largest mass-weighted MAC, oscillating roots first (a real root only
     takes a normal mode no oscillating root pairs with). Empty for a statically unstable
     model (no undamped normal modes)."""
+    from scipy.optimize import linear_sum_assignment
+
     try:
         undamped, normal = normal_modes(model)
     except InputError:
@@ -111,7 +110,7 @@ def _pair_with_normal_modes(model: LinearModel, roots: list, assign: Any) -> dic
     assurance = cross / (norms[:, None] * np.einsum("ij,ik,kj->j", normal, mass, normal))
     # MAC lies in [0, 1]: a penalty of 2 puts every oscillating root ahead of every real one.
     is_real = np.array([real for _, _, real in roots])
-    rows, columns = assign(-(assurance - 2.0 * is_real[:, None]))
+    rows, columns = linear_sum_assignment(-(assurance - 2.0 * is_real[:, None]))
     return dict(zip(rows.tolist(), undamped[columns].tolist(), strict=True))
 
 
