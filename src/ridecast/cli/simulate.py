@@ -200,7 +200,7 @@ def run(args: argparse.Namespace, controller: Any = None) -> int:
         controller = parse_controller(spec)  # before the road: bad specs fail fast
     model = build_model(args)
     progress = None
-    try:
+    try:  # out of memory: the command line's own message (ridecast.cli.main)
         inputs = road_inputs(args, model.vehicle)
         warn_unused_lateral(inputs, model, "simulate")
         # The controlled stepper costs ~100x more per sample than the linear recursion.
@@ -208,12 +208,6 @@ def run(args: argparse.Namespace, controller: Any = None) -> int:
         if not args.json and inputs.vertical.size // 4 > threshold:
             progress = _Progress()
         response = run_simulation(model, inputs, controller=controller, progress=progress)
-    except MemoryError:
-        raise InputError(
-            f"not enough memory for {args.realizations} realisation(s) of {args.duration:g} s "
-            f"at --dt {args.dt:g} s: use fewer realisations, a shorter --duration or a larger "
-            "--dt"
-        ) from None
     finally:
         if progress is not None:
             progress.close()
