@@ -9,11 +9,12 @@ Run: ``python benchmarks/bench_simulate.py [--realizations 1000] [--lsim-calls 5
    on the same state space, from the same initial state (at rest on the road at t = 0).
    lsim is timed on a few realisations and extrapolated to all of them (printed as such);
    medians are compared with medians.
-   Each batched run allocates and writes a 2.4 GB output array; the cost of just that
-   (``numpy.empty`` + one write, no arithmetic), on fresh memory and on memory the process
-   used before, is measured in the same run, since in a virtual machine it is most of the
-   time. Then 4 channels (heave, pitch, roll, seat; against lsim on
-   the same 4-output system, each result checked against lsim's).
+   Then 4 channels (heave, pitch, roll, seat; against lsim on the same 4-output system, each
+   result checked against lsim's). Two parts of a batched run are measured alone in the
+   same run, as the bounds they put on the ratio: its block products on the same threads
+   with no data moved in or out (the arithmetic), and allocating and writing its 2.4 GB
+   output array once with no arithmetic, on fresh memory and on memory the process used
+   before.
 2. Output RMS from the road PSD (``ridecast.frequency.output_rms``) against the Monte Carlo
    RMS of the same 1000 runs (after a 3 s start-up transient): time and agreement, with the
    Monte Carlo standard error.
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import threading
 import time
 
 import numpy as np
@@ -30,8 +32,68 @@ from scipy import signal
 
 from ridecast import models, road
 from ridecast.frequency import output_rms
-from ridecast.simulate import simulate, static_state
+from ridecast.simulate import (
+    BLOCK_STEPS,
+    MIN_REALIZATIONS_PER_THREAD,
+    _input_map,
+    discretize,
+    lifted_system,
+    simulate,
+    single_threaded_blas,
+    static_state,
+)
 from ridecast.vehicle import load_vehicle
+
+
+def write_alone(shape: tuple[int, ...], threads: int) -> float:
+    """Seconds to allocate an array of ``shape`` and write it once, split between threads
+    along the last axis as ``simulate`` splits its realisations (no arithmetic)."""
+    t0 = time.perf_counter()
+    scratch = np.empty(shape)
+    edges = np.linspace(0, shape[-1], threads + 1).round().astype(int)
+
+    def fill(i: int) -> None:
+        scratch[..., edges[i] : edges[i + 1]] = 1.0
+
+    workers = [threading.Thread(target=fill, args=(i,)) for i in range(threads)]
+    for worker in workers:
+        worker.start()
+    for worker in workers:
+        worker.join()
+    return time.perf_counter() - t0
+
+
+def products_alone(
+    model, channels: list[str] | None, count: int, n_time: int, threads: int
+) -> float:
+    """Seconds for the block products ``simulate`` runs for ``channels`` (``n_time`` steps of
+    ``count`` realisations on ``threads`` threads), on each thread's cache-sized buffer,
+    with no inputs transposed in and no outputs copied out: the arithmetic alone."""
+    ss = model.state_space()
+    mapping, _ = _input_map(model, True)
+    rows = range(len(ss.outputs)) if channels is None else [ss.outputs.index(c) for c in channels]
+    disc = discretize(ss.A, ss.B @ mapping, 1e-3)
+    lifted, steps, used = lifted_system(disc, ss.C[rows], (ss.D @ mapping)[rows])
+    head, n = steps * len(rows), ss.A.shape[0]
+    blocks = BLOCK_STEPS // steps
+    rng = np.random.default_rng(0)
+
+    def run(realizations: int) -> None:
+        z = np.zeros((blocks + 1, head + n + steps * used.size, realizations))
+        z[:, head + n :] = rng.uniform(-0.01, 0.01, z[:, head + n :].shape)
+        for _ in range(0, n_time, blocks * steps):
+            for b in range(blocks):
+                np.matmul(lifted, z[b, head:], out=z[b + 1, : head + n])
+            z[0, head : head + n] = z[blocks, head : head + n]
+
+    with single_threaded_blas():
+        workers = [threading.Thread(target=run, args=(count // threads,)) for _ in range(threads)]
+        t0 = time.perf_counter()
+        for worker in workers:
+            worker.start()
+        for worker in workers:
+            worker.join()
+    return time.perf_counter() - t0
 
 
 def main() -> None:
@@ -88,16 +150,23 @@ def main() -> None:
     )
     print(f"  only {len(subset)} channels: " + ", ".join(f"{t:.3f}" for t in times_few) + " s")
 
-    floor = []
-    for _ in range(2):
-        t0 = time.perf_counter()
-        scratch = np.empty(response.values.shape)
-        scratch[...] = 1.0
-        floor.append(time.perf_counter() - t0)
-        del scratch
+    # The threads simulate() runs (its default: one per CPU, at least 64 realisations each).
+    threads = max(1, min(os.cpu_count() or 1, count // MIN_REALIZATIONS_PER_THREAD))
+    n_time = len(inputs.time)
+    floor = [write_alone(response.values.shape, threads) for _ in range(2)]
     print(
         f"  memory alone: a {response.values.nbytes / 1e9:.1f} GB array allocated and written "
-        f"once, no arithmetic: {floor[0]:.3f} s (fresh memory), {floor[1]:.3f} s (used before)"
+        f"once by {threads} threads, no arithmetic: {floor[0]:.3f} s (fresh memory), "
+        f"{floor[1]:.3f} s (used before)"
+    )
+    arithmetic = {
+        key: min(products_alone(model, selection, count, n_time, threads) for _ in range(2))
+        for key, selection in (("all", None), ("few", subset))
+    }
+    print(
+        f"  arithmetic alone: the same block products on {threads} threads, no inputs moved "
+        f"in, no outputs out: all channels {arithmetic['all']:.3f} s, {len(subset)} channels "
+        f"{arithmetic['few']:.3f} s (best of 2)"
     )
 
     # scipy.signal.lsim, one realisation per call, the same 16 inputs (vertical, lateral,
@@ -144,12 +213,14 @@ def main() -> None:
     print("\nSPEED-UP vs the lsim loop (target >= 200x), median against median:")
     print(
         f"  all {len(model.channels)} channels: {batched:.3f} s vs {lsim_all:.1f} s: "
-        f"{lsim_all / batched:.0f}x; writing the {response.values.nbytes / 1e9:.1f} GB alone "
-        f"allows at most {lsim_all / min(floor):.0f}x"
+        f"{lsim_all / batched:.0f}x; the products alone would allow at most "
+        f"{lsim_all / arithmetic['all']:.0f}x, writing the {response.values.nbytes / 1e9:.1f} "
+        f"GB alone at most {lsim_all / min(floor):.0f}x"
     )
     print(
         f"  {len(subset)} channels ({', '.join(subset)}): {batched_few:.3f} s vs "
-        f"{lsim_few:.1f} s: {lsim_few / batched_few:.0f}x"
+        f"{lsim_few:.1f} s: {lsim_few / batched_few:.0f}x; the products alone would allow at "
+        f"most {lsim_few / arithmetic['few']:.0f}x"
     )
 
     # Frequency-domain RMS vs Monte Carlo.

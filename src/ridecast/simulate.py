@@ -286,6 +286,25 @@ def lifted_matrix(
     return lifted
 
 
+def lifted_system(disc: Discretization, C: NDArray, D: NDArray) -> tuple[NDArray, int, NDArray]:
+    """The lifted matrix (:func:`lifted_matrix`) the batched recursion runs for y = C x + D u.
+
+    Returns the matrix, its steps per block (:func:`block_steps`; 1 for a system with a free
+    mode) and the indices of the inputs it takes: inputs that drive neither the states nor
+    the outputs (e.g. the road velocities of a car without tyre damping) are left out,
+    which is exact and up to a third less work.
+    """
+    phi, gamma_now, gamma_next = disc.transition, disc.input_now, disc.input_next
+    drive = phi @ gamma_next + gamma_now
+    output_input = C @ gamma_next + D
+    used = np.flatnonzero(np.any(drive != 0, axis=0) | np.any(output_input != 0, axis=0))
+    drive, output_input = drive[:, used], output_input[:, used]
+    steps = block_steps(phi.shape[0], used.size, C.shape[0])
+    if np.any(np.abs(np.linalg.eigvals(phi) - 1.0) < FREE_MODE):
+        steps = 1  # a free mode: one step per product (see block_steps)
+    return lifted_matrix(phi, drive, C, output_input, steps), steps, used
+
+
 def _run_chunk(
     lifted: NDArray,
     steps_per_block: int,
@@ -360,28 +379,19 @@ def _simulate_batch(
 ) -> NDArray:
     """Core: ``inputs`` is a list of arrays (R, p_i, n_t) whose input axes concatenate to
     the system's inputs; returns y as a (R, n_out, n_t) view of a (n_out, n_t, R) array."""
-    phi, gamma_now, gamma_next = disc.transition, disc.input_now, disc.input_next
-    n_states = phi.shape[0]
+    gamma_next = disc.input_next
+    n_states = gamma_next.shape[0]
     n_realizations, n_time = inputs[0].shape[0], inputs[0].shape[-1]
-    drive = phi @ gamma_next + gamma_now
-    output_input = C @ gamma_next + D
     u0 = np.concatenate([a[:, :, 0] for a in inputs], axis=1)  # (R, p)
     xi0 = np.zeros((n_realizations, n_states)) if x0 is None else np.array(x0, dtype=float)
     xi0 = xi0 - u0 @ gamma_next.T
     out = np.empty((C.shape[0], n_time, n_realizations))
-    # Inputs that drive neither the states nor the outputs (e.g. the road velocities of a car
-    # without tyre damping) are left out of the recursion: exact, and up to a third less work.
+    lifted, steps, used = lifted_system(disc, C, D)
     rows = [(array, i) for array in inputs for i in range(array.shape[1])]
-    used = np.flatnonzero(np.any(drive != 0, axis=0) | np.any(output_input != 0, axis=0))
     rows = [rows[i] for i in used]
-    drive, output_input = drive[:, used], output_input[:, used]
     if threads is None:
         threads = os.cpu_count() or 1
     threads = max(1, min(int(threads), n_realizations // MIN_REALIZATIONS_PER_THREAD))
-    steps = block_steps(n_states, len(rows), C.shape[0])
-    if np.any(np.abs(np.linalg.eigvals(phi) - 1.0) < FREE_MODE):
-        steps = 1  # a free mode: one step per product (see block_steps)
-    lifted = lifted_matrix(phi, drive, C, output_input, steps)
     args = (lifted, steps, n_states, rows, xi0, out)
     if threads == 1:
         with single_threaded_blas():
