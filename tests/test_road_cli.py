@@ -48,13 +48,18 @@ def test_generate_json_and_file(main, tmp_path, capsys):
     assert summary["estimated_waviness"] == pytest.approx(2.0, abs=0.1)
     assert summary["estimated_class"] == "C"
     assert summary["estimated_lateral_gd0"] == pytest.approx(16e-6, rel=0.10)
-    # RMS vs the band variance: the left track spans a whole synthesis period -> exact
-    assert summary["rms_left"] == pytest.approx(np.sqrt(band_variance("C")), rel=1e-9)
+    road = RoadProfile.from_csv(out)
+    # The left track spans a whole synthesis period: its variance is the band's, exactly.
+    variance = np.mean((road.left - road.left.mean()) ** 2)
+    assert variance == pytest.approx(band_variance("C"), rel=1e-9)
+    # The summary's RMS is about the track's least-squares line, which takes out a part of
+    # the variance of about 1e-4 on a 1 km road (its longest wavelength is 91 m).
+    assert summary["rms_left"] == pytest.approx(np.sqrt(band_variance("C")), rel=1e-3)
+    assert summary["coherence_model"] == "isotropic, w = 2"
     for row in summary["coherence"]:
         expected = float(isotropic_coherence(row["spatial_frequency"], 1.6))
-        assert row["isotropic_coherence"] == pytest.approx(expected)
-        assert row["isotropic_squared_coherence"] == pytest.approx(expected**2)
-    road = RoadProfile.from_csv(out)
+        assert row["model_coherence"] == pytest.approx(expected)
+        assert row["model_squared_coherence"] == pytest.approx(expected**2)
     assert road.n_points == 20001 and road.has_lateral
     # same seed, same file
     second = tmp_path / "again.csv"

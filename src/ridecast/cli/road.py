@@ -13,7 +13,8 @@ def register(subparsers) -> None:
         "coherence by default) and write it as CSV (distance,left,right[,left_lateral,"
         "right_lateral], metres); or read a road file with --input. Prints a summary: the "
         "G_d(n0) used, G_d(n0) and waviness w fitted to the profile's Welch PSD over 0.05-2 "
-        "cycles/m, RMS and left/right coherence. --plot draws the PSD over the class bands.",
+        "cycles/m (within --band), RMS about the grade and left/right coherence. --plot "
+        "draws the PSD over the class bands.",
     )
     source = parser.add_argument_group("road")
     source.add_argument(
@@ -115,6 +116,7 @@ def run(args: argparse.Namespace) -> int:
         profile = RoadProfile.from_csv(args.input)
         header = {"source": args.input}
         target = None
+        generation = {}
     else:
         for name, default in GENERATION.items():
             if getattr(args, name) is None:
@@ -147,7 +149,12 @@ def run(args: argparse.Namespace) -> int:
             "seed": args.seed,
         }
         target = gd0
-    summary = {**header, **road_summary(profile)}
+        generation = {
+            "band": tuple(args.band),
+            "waviness": args.waviness,
+            "correlation": args.correlation,
+        }
+    summary = {**header, **road_summary(profile, **generation)}
     if args.out:
         profile.to_csv(args.out)
         summary["out"] = args.out
@@ -162,6 +169,18 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(_text(summary))
     return 0
+
+
+def _rms_line(summary: dict, kind: str) -> str:
+    """RMS about each track's least-squares line, and the grade when there is one."""
+    text = (
+        f"RMS left {summary[f'rms_left{kind}'] * 1e3:.2f} mm, right "
+        f"{summary[f'rms_right{kind}'] * 1e3:.2f} mm"
+    )
+    grades = (summary[f"grade_left{kind}"], summary[f"grade_right{kind}"])
+    if max(abs(g) for g in grades) >= 5e-4:  # 0.05 %: below, a random road's own drift
+        text += f" about a grade of {grades[0] * 100:.2f} % / {grades[1] * 100:.2f} %"
+    return text
 
 
 def _text(summary: dict) -> str:
@@ -182,14 +201,24 @@ def _text(summary: dict) -> str:
         f"G_d(n0) = {summary['estimated_gd0']:.4g} m^3 (class {summary['estimated_class']}), "
         f"w = {summary['estimated_waviness']:.3f}"
     )
-    lines.append(
-        f"RMS left {summary['rms_left'] * 1e3:.2f} mm, right {summary['rms_right'] * 1e3:.2f} mm"
-    )
-    for row in summary["coherence"]:
-        model = row.get("isotropic_squared_coherence")
-        model_text = "" if model is None else f", isotropic model {model:.3f}"
+    lines.append(_rms_line(summary, ""))
+    if "estimated_lateral_gd0" in summary:
         lines.append(
-            f"  n = {row['spatial_frequency']:g} cycles/m: squared coherence "
+            f"lateral tracks: G_d(n0) = {summary['estimated_lateral_gd0']:.4g} m^3 (class "
+            f"{summary['estimated_lateral_class']}), w = "
+            f"{summary['estimated_lateral_waviness']:.3f}; {_rms_line(summary, '_lateral')}"
+        )
+    if summary["coherence"]:
+        model = summary["coherence_model"]
+        lines.append(
+            f"left/right squared coherence, Welch over {summary['coherence_segments']} "
+            "segments" + (f" (model: {model})" if model else "") + ":"
+        )
+    for row in summary["coherence"]:
+        model = row.get("model_squared_coherence")
+        model_text = "" if model is None else f", model {model:.3f}"
+        lines.append(
+            f"  n = {row['spatial_frequency']:g} cycles/m: "
             f"{row['squared_coherence_estimate']:.3f}{model_text}"
         )
     for key in ("out", "plot"):

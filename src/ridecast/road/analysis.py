@@ -1,8 +1,9 @@
 """Estimate a road's spectrum, ISO 8608 degree of roughness, waviness and track coherence.
 
 Estimates use Welch's method (``scipy.signal.welch``, Hann window, 50 % overlap, one-sided
-density): with heights in m and the sampling rate 1/dx in samples/m, the PSD is in
-m^2/(cycles/m) = m^3, directly comparable with G_d(n) of ISO 8608:2016.
+density, each segment's least-squares line removed, so a road's grade does not leak into
+the low frequencies): with heights in m and the sampling rate 1/dx in samples/m, the PSD is
+in m^2/(cycles/m) = m^3, directly comparable with G_d(n) of ISO 8608:2016.
 """
 
 from __future__ import annotations
@@ -23,6 +24,12 @@ DEFAULT_FIT_BAND: tuple[float, float] = (0.05, 2.0)
 #: Spatial frequencies at which the summary reports the left/right coherence. [cycles/m]
 SUMMARY_COHERENCE_FREQUENCIES: tuple[float, ...] = (0.05, 0.1, 0.2, 0.5, 1.0)
 
+#: Fewest Welch segments the summary averages for a coherence estimate. The estimate of the
+#: magnitude-squared coherence is biased up by about 1 / (number of segments): one segment
+#: gives 1 whatever the tracks are; 16 segments (with 50 % overlap) give about 0.1 for two
+#: independent tracks.
+COHERENCE_SEGMENTS = 16
+
 
 def _uniform_spacing(profile: RoadProfile) -> float:
     spacing = profile.spacing
@@ -42,6 +49,11 @@ def _segment_length(n_points: int, dx: float, resolution: float | None) -> int:
     else:
         segment = 1.0 / resolution
     return int(min(n_points, max(16, round(segment / dx))))
+
+
+def _welch_segments(n_points: int, nperseg: int) -> int:
+    """Segments ``scipy.signal.welch`` averages (50 % overlap) over ``n_points``."""
+    return 1 + (n_points - nperseg) // (nperseg - nperseg // 2)
 
 
 def profile_psd(
@@ -71,7 +83,9 @@ def profile_psd(
 
     z = np.asarray(heights, dtype=float)
     nperseg = _segment_length(z.shape[-1], dx, resolution)
-    frequency, psd = signal.welch(z, fs=1.0 / dx, window="hann", nperseg=nperseg, axis=-1)
+    frequency, psd = signal.welch(
+        z, fs=1.0 / dx, window="hann", nperseg=nperseg, detrend="linear", axis=-1
+    )
     psd = psd.reshape(-1, psd.shape[-1]).mean(axis=0)
     return frequency, psd
 
@@ -84,23 +98,51 @@ def fit_iso8608(
 ) -> tuple[float, float]:
     """Fit G_d(n) = G_d(n_0) (n / n_0)^-w to a PSD estimate: returns (G_d(n_0) [m^3], w).
 
-    Least squares on log G versus log n over ``band``, each estimate weighted by dn / n so
-    that every octave counts equally (as a fit to octave-band values does); an unweighted
-    fit of a linearly spaced Welch estimate is dominated by the top octave.
+    Maximum likelihood (the Whittle fit): a Welch estimate is the PSD times a chi-square
+    variable over its degrees of freedom, and minimising sum(dn / n (ln G + P / G)) over the
+    estimates P in ``band`` is unbiased whatever the number of segments averaged. Each
+    estimate is weighted by dn / n so that every octave counts equally (as a fit to
+    octave-band values does; an unweighted fit of a linearly spaced estimate is dominated by
+    the top octave). A least-squares line through ln P, the usual shortcut, is biased low
+    by the log of a chi-square variable: -24 % for one 100 m segment of a class C road.
     """
+    from scipy.optimize import brentq
+    from scipy.special import logsumexp, softmax
+
     n = np.asarray(spatial_frequency, dtype=float)
     g = np.asarray(psd, dtype=float)
-    inside = (n >= band[0]) & (n <= band[1]) & (g > 0.0)
+    inside = (n >= band[0]) & (n <= band[1]) & (n > 0.0)
     if np.count_nonzero(inside) < 3:
         raise InputError(
             f"fit band {band!r} cycles/m: fewer than 3 PSD estimates inside; use a longer "
             "profile or a finer resolution"
         )
-    x = np.log(n[inside] / n0)
-    y = np.log(g[inside])
+    estimate = g[inside]
+    if not np.all(np.isfinite(estimate)) or np.any(estimate < 0.0) or not np.any(estimate > 0):
+        raise InputError(
+            f"fit band {band!r} cycles/m: the PSD estimate there must be finite, non-negative "
+            "and not all zero (a flat road has no roughness to fit)"
+        )
+    positive = estimate > 0.0
     weight = 1.0 / n[inside]
-    slope, intercept = np.polyfit(x, y, 1, w=np.sqrt(weight))
-    return float(np.exp(intercept)), float(-slope)
+    weight = weight / weight.sum()
+    x = np.log(n[inside] / n0)
+    mean_x = float(weight @ x)
+    x, log_terms = x[positive], np.log(weight[positive] * estimate[positive])
+
+    # At waviness w the likelihood's best G_d(n0) is the weighted mean of P (n / n0)^w, and
+    # what is left to minimise, ln G_d(n0)(w) - w mean(x), is convex in w: its derivative,
+    # a weighted mean of x less mean(x), rises through zero once.
+    def slope(w: float) -> float:
+        return float(softmax(log_terms + w * x) @ x) - mean_x
+
+    low, high = -20.0, 20.0
+    if not slope(low) < 0.0 < slope(high):
+        raise InputError(
+            f"fit band {band!r} cycles/m: no waviness in {low:g}..{high:g} fits this PSD"
+        )
+    waviness = float(brentq(slope, low, high, xtol=1e-14, rtol=1e-14))
+    return float(np.exp(logsumexp(log_terms + waviness * x))), waviness
 
 
 def track_coherence(
@@ -124,7 +166,13 @@ def track_coherence(
     a = np.asarray(left, dtype=float)
     b = np.asarray(right, dtype=float)
     nperseg = _segment_length(a.shape[-1], dx, resolution)
-    options = {"fs": 1.0 / dx, "window": "hann", "nperseg": nperseg, "axis": -1}
+    options = {
+        "fs": 1.0 / dx,
+        "window": "hann",
+        "nperseg": nperseg,
+        "detrend": "linear",
+        "axis": -1,
+    }
     frequency, cross = signal.csd(a, b, **options)
     _, auto_a = signal.welch(a, **options)
     _, auto_b = signal.welch(b, **options)
@@ -143,28 +191,125 @@ def road_summary(
     fit_band: tuple[float, float] = DEFAULT_FIT_BAND,
     coherence_at: tuple[float, ...] = SUMMARY_COHERENCE_FREQUENCIES,
     track_width: float | None = None,
+    band: tuple[float, float] | None = None,
+    waviness: float | None = None,
+    correlation: str = "isotropic",
 ) -> dict[str, Any]:
     """Estimated roughness, waviness, RMS and coherence of a (uniformly sampled) road.
 
-    Returns a JSON-ready dict: ``estimated_gd0`` [m^3] and ``estimated_waviness`` fitted to
-    the mean of the left and right PSDs over ``fit_band`` (reported as the part of it the PSD
-    covers, up to the Nyquist frequency 1 / (2 dx)); ``estimated_class``; RMS of each
-    track about its mean [m]; ``coherence``: at each of ``coherence_at`` [cycles/m], the
-    Welch magnitude-squared coherence, its square root, and (when the track width is known)
-    the isotropic model's gamma and gamma^2. The Welch estimates at the lowest
-    frequencies are noisy on short roads (few segments).
+    Parameters
+    ----------
+    profile
+        The road.
+    fit_band
+        Band of the fit of G_d(n0) and w. [cycles/m]
+    coherence_at
+        Spatial frequencies of the coherence rows. [cycles/m]
+    track_width
+        B for the model coherence (default the profile's). [m]
+    band, waviness, correlation
+        How the road was generated, when it was: the fit keeps to the part of ``fit_band``
+        inside ``band`` [cycles/m] (all of ``band`` when the two do not overlap by an
+        octave), and the model coherence is that of ``correlation`` with ``waviness``
+        (default: the fitted w; "isotropic" for a measured road).
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``estimated_gd0`` [m^3] and ``estimated_waviness`` fitted
+        (:func:`fit_iso8608`) to the mean of the left and right PSDs over ``fit_band``
+        (the part the estimate covers, up to the Nyquist frequency 1 / (2 dx)),
+        ``estimated_class``; each track's ``grade`` (slope of its least-squares line) and RMS
+        about that line [m]; ``coherence``: at each of ``coherence_at`` that the estimate
+        resolves (two bins up), the Welch magnitude-squared coherence averaged over
+        ``coherence_segments`` (>= :data:`COHERENCE_SEGMENTS`, shorter segments on a short
+        road; biased up by about 1 / segments), its square root, and (when the track width is
+        known) the model's gamma and gamma^2 (``coherence_model`` names it). The same for
+        the lateral tracks when the profile has them.
     """
     dx = _uniform_spacing(profile)
     frequency, psd_left = profile_psd(profile.left, dx)
     _, psd_right = profile_psd(profile.right, dx)
-    gd0, waviness = fit_iso8608(frequency, 0.5 * (psd_left + psd_right), fit_band)
-    # The band the estimates actually cover (a coarse dx cuts it at the Nyquist frequency).
     covered = (max(fit_band[0], float(frequency[1])), min(fit_band[1], float(frequency[-1])))
+    if band is not None:
+        overlap = (max(covered[0], band[0]), min(covered[1], band[1]))
+        if overlap[1] < 2.0 * overlap[0]:  # less than an octave in common: fit the band
+            overlap = (max(band[0], float(frequency[1])), min(band[1], float(frequency[-1])))
+        covered = overlap
+    gd0, fitted_waviness = fit_iso8608(frequency, 0.5 * (psd_left + psd_right), covered)
     width = track_width if track_width is not None else profile.track_width
-    coherence_frequency, squared = track_coherence(profile.left, profile.right, dx)
+    summary: dict[str, Any] = {
+        "length": profile.length,
+        "dx": dx,
+        "n_points": profile.n_points,
+        "track_width": width,
+        "fit_band": list(covered),
+        "estimated_gd0": gd0,
+        "estimated_waviness": fitted_waviness,
+        "estimated_class": classify_gd0(gd0),
+        **_grade_and_rms(profile.distance, profile.left, "left"),
+        **_grade_and_rms(profile.distance, profile.right, "right"),
+    }
+    model_waviness = fitted_waviness if waviness is None else waviness
+    summary.update(_coherence_rows(profile, dx, coherence_at, width, correlation, model_waviness))
+    if profile.has_lateral:
+        _, lateral_left = profile_psd(profile.left_lateral, dx)
+        _, lateral_right = profile_psd(profile.right_lateral, dx)
+        lateral_gd0, lateral_w = fit_iso8608(
+            frequency, 0.5 * (lateral_left + lateral_right), covered
+        )
+        summary.update(
+            estimated_lateral_gd0=lateral_gd0,
+            estimated_lateral_waviness=lateral_w,
+            estimated_lateral_class=classify_gd0(lateral_gd0),
+            **_grade_and_rms(profile.distance, profile.left_lateral, "left_lateral"),
+            **_grade_and_rms(profile.distance, profile.right_lateral, "right_lateral"),
+        )
+    return summary
+
+
+def _grade_and_rms(distance: NDArray, heights: NDArray, track: str) -> dict[str, float]:
+    """The slope of the track's least-squares line and the RMS about that line (a batch of
+    tracks, shape (..., n_points): the mean slope and the RMS over all)."""
+    z = np.asarray(heights, dtype=float).reshape(-1, distance.size)
+    slope, intercept = np.polyfit(distance, z.T, 1)
+    residual = z - (slope[:, None] * distance + intercept[:, None])
+    return {
+        f"grade_{track}": float(slope.mean()),
+        f"rms_{track}": float(np.sqrt(np.mean(residual**2))),
+    }
+
+
+def _coherence_rows(
+    profile: RoadProfile,
+    dx: float,
+    coherence_at: tuple[float, ...],
+    width: float | None,
+    correlation: str,
+    waviness: float,
+) -> dict[str, Any]:
+    if correlation not in ("isotropic", "full", "independent"):
+        raise InputError(
+            f"correlation = {correlation!r}: must be one of isotropic, full, independent"
+        )
+    n_points = profile.n_points
+    tracks = np.asarray(profile.left).size // n_points  # a batch averages every realisation
+
+    def segments(nperseg: int) -> int:
+        return tracks * _welch_segments(n_points, nperseg)
+
+    nperseg = _segment_length(n_points, dx, None)
+    while nperseg > 16 and segments(nperseg) < COHERENCE_SEGMENTS:
+        nperseg = max(16, nperseg * 3 // 4)
+    coherence_frequency, squared = track_coherence(
+        profile.left, profile.right, dx, resolution=1.0 / (nperseg * dx)
+    )
+    if correlation == "isotropic" and not waviness > 0.0:
+        width = None  # no isotropic surface has this w: no model
+    model_name = f"isotropic, w = {waviness:.3g}" if correlation == "isotropic" else correlation
     rows = []
     for n in coherence_at:
-        if not 0.0 < n <= coherence_frequency[-1]:
+        if not 2.0 * coherence_frequency[1] <= n <= coherence_frequency[-1]:
             continue
         estimate = float(np.interp(n, coherence_frequency, squared))
         row = {
@@ -173,38 +318,15 @@ def road_summary(
             "coherence_estimate": math.sqrt(max(estimate, 0.0)),
         }
         if width is not None:
-            gamma = float(isotropic_coherence(n, width))
-            row["isotropic_coherence"] = gamma
-            row["isotropic_squared_coherence"] = gamma**2
+            if correlation == "isotropic":
+                gamma = float(isotropic_coherence(n, width, waviness=waviness))
+            else:
+                gamma = 1.0 if correlation == "full" else 0.0
+            row["model_coherence"] = gamma
+            row["model_squared_coherence"] = gamma**2
         rows.append(row)
-
-    def rms(x: NDArray) -> float:
-        return float(np.sqrt(np.mean((x - x.mean(axis=-1, keepdims=True)) ** 2)))
-
-    summary: dict[str, Any] = {
-        "length": profile.length,
-        "dx": dx,
-        "n_points": profile.n_points,
-        "track_width": width,
-        "fit_band": list(covered),
-        "estimated_gd0": gd0,
-        "estimated_waviness": waviness,
-        "estimated_class": classify_gd0(gd0),
-        "rms_left": rms(profile.left),
-        "rms_right": rms(profile.right),
+    return {
+        "coherence_model": model_name if width is not None else None,
+        "coherence_segments": segments(nperseg),
         "coherence": rows,
     }
-    if profile.has_lateral:
-        _, lateral_left = profile_psd(profile.left_lateral, dx)
-        _, lateral_right = profile_psd(profile.right_lateral, dx)
-        lateral_gd0, lateral_w = fit_iso8608(
-            frequency, 0.5 * (lateral_left + lateral_right), fit_band
-        )
-        summary.update(
-            estimated_lateral_gd0=lateral_gd0,
-            estimated_lateral_waviness=lateral_w,
-            estimated_lateral_class=classify_gd0(lateral_gd0),
-            rms_left_lateral=rms(profile.left_lateral),
-            rms_right_lateral=rms(profile.right_lateral),
-        )
-    return summary

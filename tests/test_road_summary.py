@@ -1,0 +1,120 @@
+"""The road summary: unbiased fit on short roads, the generation's band and coherence model,
+coherence estimates that average enough segments, the grade removed."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import special
+
+from ridecast.road import (
+    RoadProfile,
+    fit_iso8608,
+    iso8608_profile,
+    isotropic_coherence,
+    road_summary,
+)
+
+CLASS_C = 256e-6  # m^3
+
+
+def test_fit_is_unbiased_on_short_roads():
+    # A 100 m road is one Welch segment: each estimate is G chi^2_nu / nu with few degrees of
+    # freedom, and a straight line through ln P is low by E[ln chi^2_nu / nu] (about 0.76
+    # at nu = 4; measured 0.79 over these seeds with that fit). The maximum-likelihood fit
+    # is unbiased: the mean over 48 seeds is within 2.5 of its standard errors (4.5 %).
+    estimates = [
+        road_summary(iso8608_profile("C", 100.0, 0.05, track_width=1.6, seed=seed))["estimated_gd0"]
+        / CLASS_C
+        for seed in range(48)
+    ]
+    standard_error = np.std(estimates, ddof=1) / np.sqrt(len(estimates))
+    assert abs(np.mean(estimates) - 1.0) < 2.5 * standard_error + 0.02  # + Hann leakage
+
+
+def test_fit_of_exact_spectrum_and_scaled_chi_square():
+    # Exact PSD values: the fit returns them. Values times a chi^2_2 / 2 variable (one
+    # segment, no averaging): the mean over many draws is unbiased; the log fit is not.
+    n = np.linspace(0.01, 2.0, 400)
+    exact = 1e-4 * (n / 0.1) ** -2.3
+    gd0, waviness = fit_iso8608(n, exact, (0.05, 2.0))
+    assert gd0 == pytest.approx(1e-4, rel=1e-8) and waviness == pytest.approx(2.3, abs=1e-8)
+    rng = np.random.default_rng(5)
+    fits = np.array([fit_iso8608(n, exact * rng.exponential(size=n.size)) for _ in range(400)])
+    assert np.mean(fits[:, 0]) / 1e-4 == pytest.approx(1.0, abs=0.03)  # s.e. ~0.5 %
+    assert np.mean(fits[:, 1]) == pytest.approx(2.3, abs=0.02)
+    # The log fit's bias for chi^2_2 / 2 would be exp(psi(1)) = 0.56: far outside.
+    assert np.exp(special.digamma(1.0)) < 0.6
+
+
+def test_fit_keeps_to_the_generated_band():
+    # A road generated over 0.1-2.83 cycles/m has no content at 0.05-0.1: a fit over the
+    # default 0.05-2 cycles/m gave G_d(n0) = 2.6e-7 (class A) and w = -1.7.
+    for band in ((0.1, 2.83), (0.011, 1.0), (1.0, 100.0)):
+        summaries = [
+            road_summary(iso8608_profile("C", 1000.0, 0.05, seed=seed, band=band), band=band)
+            for seed in range(8)
+        ]
+        # 8 roads of 1 km: scatter of the mean ~3 % (0.1-2 octaves) to ~10 % (1-2 octave)
+        gd0 = np.mean([s["estimated_gd0"] for s in summaries]) / CLASS_C
+        waviness = np.mean([s["estimated_waviness"] for s in summaries])
+        assert gd0 == pytest.approx(1.0, abs=0.15), band
+        assert waviness == pytest.approx(2.0, abs=0.15), band
+        assert summaries[0]["fit_band"][0] >= min(band[0], 1.0)
+
+
+def test_coherence_of_independent_short_roads_is_near_zero():
+    # One 100 m segment gave a squared coherence of exactly 1 for independent tracks; the
+    # summary now shortens the segments to average at least 16 (bias ~1/16) and reports
+    # only frequencies two bins up.
+    rows = []
+    for seed in range(10):
+        road = iso8608_profile("C", 100.0, 0.05, seed=seed, correlation="independent")
+        summary = road_summary(road, correlation="independent", track_width=1.6)
+        assert summary["coherence_segments"] >= 16
+        rows.append([row["squared_coherence_estimate"] for row in summary["coherence"]])
+        assert all(row["model_squared_coherence"] == 0.0 for row in summary["coherence"])
+    assert 0 < len(rows[0]) and np.max(np.mean(rows, axis=0)) < 0.15
+
+
+@pytest.mark.parametrize(("correlation", "waviness"), [("isotropic", 3.0), ("full", 2.0)])
+def test_model_coherence_is_the_generated_one(correlation, waviness):
+    road = iso8608_profile(
+        "C", 2000.0, 0.05, seed=1, correlation=correlation, waviness=waviness, track_width=1.6
+    )
+    summary = road_summary(road, correlation=correlation, waviness=waviness)
+    for row in summary["coherence"]:
+        n = row["spatial_frequency"]
+        model = isotropic_coherence(n, 1.6, waviness=waviness) if correlation != "full" else 1.0
+        assert row["model_coherence"] == pytest.approx(float(model))
+        # 2 km, 19 segments of 200 m: the estimate scatters by ~0.1 about the model
+        assert row["squared_coherence_estimate"] == pytest.approx(float(model) ** 2, abs=0.2)
+
+
+def test_grade_is_removed():
+    road = iso8608_profile("C", 2000.0, 0.05, seed=3, track_width=1.6)
+    graded = RoadProfile(
+        road.distance, road.left + 0.03 * road.distance, road.right, track_width=1.6
+    )
+    flat, steep = road_summary(road), road_summary(graded)
+    assert steep["grade_left"] == pytest.approx(flat["grade_left"] + 0.03, abs=1e-12)
+    assert steep["rms_left"] == pytest.approx(flat["rms_left"], rel=1e-9)
+    # Each Welch segment's least-squares line is removed: the grade leaves no trace.
+    assert steep["estimated_gd0"] == pytest.approx(flat["estimated_gd0"], rel=1e-6)
+    assert steep["estimated_waviness"] == pytest.approx(flat["estimated_waviness"], abs=1e-6)
+
+
+def test_text_summary_shows_lateral_tracks_and_grade(tmp_path, capsys):
+    from ridecast.cli import main
+
+    argv = ["road", "--class", "C", "--length", "500", "--seed", "2", "--lateral-class", "A"]
+    assert main(argv) == 0
+    assert "lateral tracks: G_d(n0) = " in capsys.readouterr().out
+    road = iso8608_profile("C", 500.0, 0.05, seed=2, track_width=1.6)
+    graded = RoadProfile(
+        road.distance, road.left + 0.03 * road.distance, road.right + 0.03 * road.distance
+    )
+    graded.to_csv(tmp_path / "graded.csv")
+    assert main(["road", "--input", str(tmp_path / "graded.csv")]) == 0
+    text = capsys.readouterr().out
+    assert "about a grade of 3.00 % / 3.00 %" in text and "class C" in text
