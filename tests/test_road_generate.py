@@ -305,6 +305,8 @@ def test_stream_in_chunks():
         ({"road_class": "C", "method": "fft"}, "method"),
         ({"road_class": "C", "band": (2.0, 1.0)}, "band"),
         ({"road_class": "C", "length": 100.0, "dx": 1.0, "band": (0.6, 2.0)}, "Nyquist"),
+        # a tiny lower limit needed 1.6e8 samples and ended in "not enough memory"
+        ({"road_class": "C", "band": (1e-6, 2.83)}, "synthesis period"),
         ({"road_class": "C", "method": "filter", "waviness": 2.5}, "w = 2"),
         ({"road_class": "C", "seed": 1.5}, "seed"),
         ({"road_class": "C", "lateral_class": "Q"}, "road class"),

@@ -205,6 +205,30 @@ def test_events():
         cosine_bump(0.05, 1.0, track="middle")
 
 
+@pytest.mark.parametrize(
+    ("make", "name"),
+    [
+        # each was lost or aliased without a word: an all-zero profile, a 0.3 m bump
+        # peaking 25 % low, a pothole with no sample inside, a 0.015 m sine read as 0.03 m
+        (lambda: cosine_bump(0.08, 0.1, length=20.0, dx=0.25), "bump_length"),
+        (lambda: cosine_bump(0.08, 0.3, length=20.0, dx=0.2), "bump_length"),
+        (lambda: pothole(0.04, 0.005, dx=0.01), "pothole_length"),
+        (lambda: sine_road(0.01, 0.015, dx=0.01), "wavelength"),
+        (lambda: chirp_road(0.01, 1.0, 0.01, dx=0.01), "shortest wavelength"),
+    ],
+)
+def test_events_the_grid_cannot_carry_are_refused(make, name):
+    with pytest.raises(InputError, match=f"{name} = .*too short for dx"):
+        make()
+
+
+def test_events_at_the_sampling_limits_are_kept():
+    # The main lobe just below the Nyquist frequency: 4 samples per bump, 2 per wavelength.
+    assert cosine_bump(0.08, 1.0, position=1.0, length=2.0, dx=0.25).left.max() == 0.08
+    assert pothole(0.04, 0.02, position=1.0, length=2.0, dx=0.01).left.min() == -0.04
+    assert sine_road(0.01, 0.02, phase=np.pi / 2, dx=0.01).left.max() == 0.01
+
+
 def test_profile_event_interpolated_at_speed():
     # a step at 10 m seen by the front wheels at t = (10 - 2) / 4 s and the rear L/v later
     road = step(0.03, position=10.0, length=20.0, dx=0.01)

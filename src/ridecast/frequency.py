@@ -360,7 +360,9 @@ def output_rms(
 
     sigma^2 = int S_y(f) df over the road band [n_lo v, n_hi v] (the PSD is zero outside),
     by Simpson's rule in ln f on :func:`frequency_grid` (``points_per_decade``, default 400:
-    see :data:`POINTS_PER_DECADE` for the resolution). Parameters as :func:`output_psd`.
+    see :data:`POINTS_PER_DECADE` for the resolution). Parameters as :func:`output_psd`,
+    except that ``band`` must be finite and above 0 (the integral runs over it on a log
+    grid; the n^-w road PSD's variance diverges without a lower limit).
 
     Returns
     -------

@@ -3,7 +3,11 @@
 Profiles (functions of distance, returned as :class:`RoadProfile` on a uniform grid
 0, dx, ..., length): cosine bump, pothole, step, sine, swept sine (chirp). ``track`` chooses
 where the event lies: "both" (left = right), "left" or "right" (the other track flat), or
-"opposite" (right = -left: a roll/warp input).
+"opposite" (right = -left: a roll/warp input). A feature the grid cannot carry is refused,
+not lost or aliased: the main lobe of its spectrum must lie below the Nyquist frequency
+1 / (2 dx), so a bump is at least 4 dx long, a pothole 2 dx, a wavelength 2 dx. At these
+limits the samples can still miss the peak (a bump 4 dx long starting half a sample off the
+grid peaks 15 % low): give a feature ten samples or more for its true shape.
 
 Time signals (for a four-post rig, see :func:`ridecast.road.wheels.rig_inputs`): sine and
 chirp, each returning the displacement and its exact time derivative.
@@ -45,6 +49,17 @@ def _grid(length: float, dx: float) -> NDArray[np.float64]:
     if abs(steps - round(steps)) > 1e-6 * max(1.0, steps) or round(steps) < 1:
         raise InputError(f"length = {length!r}: must be a whole multiple of dx = {dx!r} [m]")
     return np.arange(round(steps) + 1) * dx
+
+
+def _resolved(name: str, extent: float, dx: float, lobe: float, unit_of: str) -> None:
+    """Refuse a feature whose spectrum's main lobe (up to ``lobe`` / extent cycles/m) is
+    above the profile's Nyquist frequency 1 / (2 dx): the sampled profile would lose it or
+    alias it (a 5 mm pothole at dx = 1 cm has no sample inside)."""
+    if extent < 2.0 * lobe * dx:
+        raise InputError(
+            f"{name} = {extent:g} m: too short for dx = {dx:g} m (its {unit_of} needs "
+            f"{name} >= {2.0 * lobe:g} dx); use dx <= {extent / (2.0 * lobe):g} m"
+        )
 
 
 def _on_tracks(
@@ -105,6 +120,7 @@ def cosine_bump(
     height = _finite("height", height, "m")
     bump_length = _positive("bump_length", bump_length, "m")
     x = _grid(length, dx)
+    _resolved("bump_length", bump_length, dx, 2.0, "main lobe, up to 2 / bump_length,")
     position = _finite("position", position, "m")
     _check_inside(position, bump_length, float(length), "bump")
     phase = (x - position) / bump_length
@@ -149,6 +165,7 @@ def pothole(
             f"edge_length = {edge_length!r}: must be between 0 and pothole_length / 2 [m]"
         )
     x = _grid(length, dx)
+    _resolved("pothole_length", pothole_length, dx, 1.0, "main lobe, up to 1 / pothole_length,")
     position = _finite("position", position, "m")
     _check_inside(position, pothole_length, float(length), "pothole")
     u = x - position
@@ -223,6 +240,7 @@ def sine_road(
     amplitude = _finite("amplitude", amplitude, "m")
     wavelength = _positive("wavelength", wavelength, "m")
     x = _grid(length, dx)
+    _resolved("wavelength", wavelength, dx, 1.0, "spatial frequency, 1 / wavelength,")
     z = amplitude * np.sin(2.0 * np.pi * x / wavelength + float(phase))
     return _on_tracks(x, z, track, f"sine a = {amplitude:g} m, wavelength {wavelength:g} m")
 
@@ -279,6 +297,13 @@ def chirp_road(
     first = 1.0 / _positive("start_wavelength", start_wavelength, "m")
     last = 1.0 / _positive("end_wavelength", end_wavelength, "m")
     x = _grid(length, dx)
+    _resolved(
+        "the shortest wavelength",
+        min(start_wavelength, end_wavelength),
+        dx,
+        1.0,
+        "spatial frequency, 1 / wavelength,",
+    )
     phase, _ = _chirp_phase(x, first, last, float(length), method)
     return _on_tracks(
         x,

@@ -29,8 +29,14 @@ Two generators, one target spectrum G_d(n) (:func:`ridecast.road.spectrum.iso860
         z[i+1] = a z[i] + sqrt(var (1 - a^2)) e[i],  a = exp(-2 pi n_c dx),
         var = pi G_d(n_0) n_0^2 / (2 n_c)  (the integral of G(n) over n > 0),
 
-    started from the stationary distribution. The filter profile has no upper band limit
-    (its PSD follows n^-2 up to the Nyquist frequency) and supports w = 2 only.
+    started from the stationary distribution. The filter profile is not band-limited and
+    supports w = 2 only. Below n_c its PSD flattens; above, it falls as n^-2, and the
+    sampled process adds its aliases near the Nyquist frequency 1 / (2 dx): (pi n dx /
+    sin(pi n dx))^2 times the continuous PSD, +7 % at 2.83 cycles/m for dx = 5 cm, x 2.47 at
+    the Nyquist frequency. Its variance, pi G_d(n0) n0^2 / (2 n_c), is 1.58 times the
+    harmonic road's over the default band (class C: 3.66e-4 against 2.32e-4 m^2): its
+    response spectra match the frequency domain's (:mod:`ridecast.frequency`, band-limited)
+    inside the band, its RMS values do not.
     :class:`ShapingFilterRoad` streams it in chunks of any size.
 
 Two tracks: the right track mixes the *amplitudes* of the left track's harmonics and of an
@@ -82,6 +88,10 @@ DEFAULT_TRACK_WIDTH = 1.6
 
 #: The harmonic generator's frequency step is at most band[0] / this.
 MIN_BINS_BELOW_BAND = 8
+
+#: Longest synthesis period the harmonic generator takes for a profile shorter than it
+#: (2^26 samples: 1 GB per track of complex coefficients). [samples]
+MAX_SYNTHESIS_POINTS = 2**26
 
 #: Realisations per batch of the harmonic synthesis (one inverse FFT call per track), and
 #: at most this many synthesis points per batch (long syntheses go fewer at a time).
@@ -185,6 +195,13 @@ def harmonic_grid(
     n_fft = n_points
     shortest = math.ceil(MIN_BINS_BELOW_BAND / (lower * dx))
     if n_points < shortest:
+        if shortest > MAX_SYNTHESIS_POINTS:
+            raise InputError(
+                f"band = {band!r} cycles/m: its lower limit needs a synthesis period of "
+                f"{MIN_BINS_BELOW_BAND} / (n_low dx) = {shortest:.3g} samples "
+                f"({shortest * dx / 1e3:.3g} km), more than {MAX_SYNTHESIS_POINTS:.3g}; raise "
+                "the lower limit (ISO 8608's octave bands start at 0.011 cycles/m) or dx"
+            )
         n_fft = fft.next_fast_len(shortest, True)
     step = 1.0 / (n_fft * dx)
     # Bins 1 .. last below Nyquist (the Nyquist bin of an even n_fft is left empty).
