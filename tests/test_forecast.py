@@ -478,3 +478,27 @@ def test_consistency_warnings_on_the_suspension_force(paper_car_case):
     inputs = road_wheel_inputs(vehicle, 20.0, 6.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)
     noisy = rig.virtual_rig_from_inputs(vehicle, inputs, noise=0.02, seed=1)
     assert fc.consistency_warnings(noisy, vehicle) == []
+
+
+def test_consistency_warnings_on_the_units_of_travel(paper_car_case):
+    # travel = z_s - z_u, so the travel equals the second integral of sprung_acc -
+    # unsprung_acc (1.004-1.006 here in the 1-20 Hz band; within 1 % with 2 % noise on
+    # every channel, tested above by the silence of the noisy rig). Travel in mm read as m
+    # made the assembly forecast 140 times too small with no word; accelerations in g read
+    # as m/s^2 are caught the same way.
+    vehicle, records, _ = paper_car_case
+    record = records.corners["front_left"]
+    millimetres = dataclasses.replace(record, travel=1000.0 * record.travel)
+    in_g = dataclasses.replace(
+        records.corners["rear_left"],
+        sprung_acc=records.corners["rear_left"].sprung_acc / 9.81,
+        unsprung_acc=records.corners["rear_left"].unsprung_acc / 9.81,
+    )
+    changed = dataclasses.replace(
+        records, corners={**records.corners, "front_left": millimetres, "rear_left": in_g}
+    )
+    warnings = [w for w in fc.consistency_warnings(changed, vehicle) if "units of travel" in w]
+    assert len(warnings) == 2
+    assert warnings[0].startswith("front_left: the travel is 1e+03 times")
+    assert warnings[1].startswith("rear_left: the travel is 9.8")
+    assert fc.consistency_warnings(records, vehicle) == []

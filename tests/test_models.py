@@ -587,3 +587,28 @@ def test_tire_lateral_damping_damps_lateral_and_yaw_and_enters_the_force(wu2020)
     row = ss.outputs.index("front_left_tire_lateral_force")
     assert ss.C[row, ss.states.index("front_left_wheel_lateral_velocity")] == -3000.0
     assert ss.D[row, ss.inputs.index("front_left_road_lateral_velocity")] == 3000.0
+
+
+def test_frequency_warnings_name_a_unit_slip(wu2020):
+    # The presets' corners bounce at 1.1-1.3 Hz and hop at ~10 Hz: nothing to say. A tyre of
+    # 200 N/m (meant as kN/m) passes every range check of the file but puts the body
+    # bounce at sqrt(k_s k_t / (k_s + k_t) / m_c) / 2 pi = 0.12 Hz (front, m_c = 341 kg).
+    assert models.frequency_warnings(wu2020) == []
+    slip = replace_corners(wu2020, tire_stiffness=200.0)
+    warnings = models.frequency_warnings(slip)
+    assert len(warnings) == 4 and all("body bounce" in w for w in warnings)
+    assert warnings[0].startswith("front_left: body bounce at 0.121 Hz")
+    # A spring given in kN/m (25.7): the wheel hop on the tyre alone stays at 11-12 Hz, the
+    # body falls to 0.04-0.05 Hz.
+    soft = replace_corners(wu2020, spring_stiffness=25.7)
+    warnings = models.frequency_warnings(soft)
+    assert len(warnings) == 4 and all("body bounce at 0.0" in w for w in warnings)
+
+
+def test_cli_says_frequency_warnings(tmp_path, capsys, wu2020):
+    from ridecast.cli import main
+
+    path = tmp_path / "slip.toml"
+    path.write_text(replace_corners(wu2020, tire_stiffness=200.0).to_toml())
+    assert main(["modes", "--vehicle", str(path)]) == 0
+    assert "ridecast modes: warning: front_left: body bounce at 0.121 Hz" in capsys.readouterr().err

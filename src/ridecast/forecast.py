@@ -248,6 +248,37 @@ MASS_MISMATCH_TOLERANCE = 0.01
 FORCE_MISMATCH_TOLERANCE = 0.1
 
 
+#: Band [Hz] of the check that the travel is the second integral of sprung_acc - unsprung_acc
+#: (:func:`consistency_warnings`; its upper edge at most 0.3 x the sample rate).
+KINEMATIC_CHECK_BAND = (1.0, 20.0)
+
+#: Ratio of the two sides of that check outside which :func:`consistency_warnings` warns: a
+#: unit slip is a factor of 9.81 or 1000; 2 % noise on every channel moves it by under 1 %.
+KINEMATIC_CHECK_RATIO = 2.0
+
+
+def _kinematic_ratio(time: NDArray, travel: NDArray, relative_acc: NDArray) -> float | None:
+    """RMS of s over RMS of the second integral of z_s'' - z_u'', both band-passed to
+    :data:`KINEMATIC_CHECK_BAND` (s = z_s - z_u, so 1 for a consistent record; integrating
+    the accelerations, not differentiating the travel, keeps the noise down); None when the
+    record cannot tell."""
+    from scipy import signal
+    from scipy.interpolate import CubicSpline
+
+    fs = 1.0 / float(time[1] - time[0])
+    low, high = KINEMATIC_CHECK_BAND[0], min(KINEMATIC_CHECK_BAND[1], 0.3 * fs)
+    if high <= 2.0 * low or time.size < 100:
+        return None
+    sections = signal.butter(2, (low, high), "bandpass", fs=fs, output="sos")
+    integrated = CubicSpline(time, relative_acc).antiderivative(2)(time)
+    measured = signal.sosfiltfilt(sections, travel)
+    integrated = signal.sosfiltfilt(sections, integrated)
+    rms_integrated = float(np.sqrt(np.mean(integrated**2)))
+    if rms_integrated == 0.0:
+        return None
+    return float(np.sqrt(np.mean(measured**2))) / rms_integrated
+
+
 def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
     """What in the rig records does not fit the vehicle the forecast is for (empty: fine).
 
@@ -259,7 +290,11 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
     - a measured ``suspension_force`` that differs from sprung mass x sprung acceleration
       (Newton's law for a sprung mass moving freely on its guides) by more than
       :data:`FORCE_MISMATCH_TOLERANCE` of the latter's RMS, or is anti-correlated with it (a sign
-      flipped: every method would take the force the wrong way round).
+      flipped: every method would take the force the wrong way round);
+    - the travel and the second integral of sprung_acc - unsprung_acc (of its cubic
+      spline), which are equal (s = z_s - z_u), differ in RMS by more than a factor of
+      :data:`KINEMATIC_CHECK_RATIO` in :data:`KINEMATIC_CHECK_BAND`: a unit slip (travel in
+      mm read as m gives 1000; it made the assembly forecast 140 times too small, silently).
     """
     from ridecast.models import corner_masses
 
@@ -283,6 +318,16 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
         )
     for corner in CORNERS:
         record = records.corners[corner]
+        ratio = _kinematic_ratio(
+            records.time, record.travel, record.sprung_acc - record.unsprung_acc
+        )
+        if ratio is not None and not 1 / KINEMATIC_CHECK_RATIO <= ratio <= KINEMATIC_CHECK_RATIO:
+            warnings.append(
+                f"{corner}: the travel is {ratio:.3g} times the second integral of sprung_acc "
+                "- unsprung_acc, which it equals (travel = z_s - z_u): are the units of travel "
+                "and of the accelerations right? (travel in mm read as m gives 1000, "
+                "accelerations in g read as m/s^2 9.81)"
+            )
         if record.suspension_force is None:
             continue
         newton = record.sprung_mass * record.sprung_acc
@@ -629,7 +674,7 @@ def _identified_vehicle(
             tire_source = "vehicle file"
             reason = tire.get("error") or (
                 f"the tyre fit leaves {tire['relative_rms_residual']:.0%} of the tyre force "
-                "unexplained"
+                "unexplained (a tyre that leaves the road, or the units of road?)"
             )
             warnings.append(f"{corner}: {reason}; the assembly uses the vehicle file's tyre")
         corners[corner] = dataclasses.replace(spec, **changes)

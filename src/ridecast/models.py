@@ -19,6 +19,7 @@ positive in compression, N), ``C_road``; the 14-DOF model adds ``C_tire_lateral_
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -199,6 +200,42 @@ def corner_masses(vehicle: Vehicle) -> dict[str, float]:
         b.mass, b.cg_to_front_axle, b.cg_to_rear_axle, b.cg_to_left_wheels, b.cg_to_right_wheels
     )
     return {corner: float(mass) for corner, mass in zip(CORNERS, masses, strict=True)}
+
+
+#: Ranges of a road vehicle's corner frequencies [Hz] outside which
+#: :func:`frequency_warnings` warns: body bounce on the ride rate, wheel hop on spring plus
+#: tyre. Cars run 0.8-2 Hz and 10-15 Hz; the ranges leave room for trucks, race cars and
+#: scaled laboratory rigs (a 2.5 kg, 900 N/m rig corner bounces at 3 Hz).
+BODY_FREQUENCY_RANGE = (0.3, 5.0)
+WHEEL_HOP_FREQUENCY_RANGE = (2.0, 60.0)
+
+
+def frequency_warnings(vehicle: Vehicle) -> list[str]:
+    """Corners whose undamped quarter-car frequencies lie outside any road vehicle's.
+
+    Body: sqrt(k_s k_t / (k_s + k_t) / m_c) / 2 pi with m_c the corner's equivalent sprung
+    mass (:func:`corner_masses`); wheel hop: sqrt((k_s + k_t) / m_u) / 2 pi. A value in the
+    wrong units (a tyre of 200 "N/m" meant as kN/m) passes every range check of the file yet
+    puts a mode at 0.1 Hz; this names it. Empty: nothing unusual.
+    """
+    masses = corner_masses(vehicle)
+    warnings = []
+    for corner in CORNERS:
+        spec = vehicle.corners[corner]
+        k_s, k_t = spec.spring_stiffness, spec.tire_stiffness
+        body = math.sqrt(k_s * k_t / (k_s + k_t) / masses[corner]) / (2.0 * math.pi)
+        wheel = math.sqrt((k_s + k_t) / spec.unsprung_mass) / (2.0 * math.pi)
+        for name, value, (low, high) in (
+            ("body bounce", body, BODY_FREQUENCY_RANGE),
+            ("wheel hop", wheel, WHEEL_HOP_FREQUENCY_RANGE),
+        ):
+            if not low <= value <= high:
+                warnings.append(
+                    f"{corner}: {name} at {value:.3g} Hz, outside {low:g}-{high:g} Hz (spring "
+                    f"{k_s:g} N/m, tyre {k_t:g} N/m, unsprung {spec.unsprung_mass:g} kg, "
+                    f"sprung {masses[corner]:.4g} kg): are the units right?"
+                )
+    return warnings
 
 
 def _corner_outputs(

@@ -49,8 +49,10 @@ def run(args: argparse.Namespace) -> int:
     import sys
 
     from ridecast import case_study as cs
+    from ridecast.cli.options import load_vehicle
     from ridecast.errors import InputError
 
+    load_vehicle(args.vehicle, "case-study")  # an early error or warning for a bad file
     config = cs.CaseStudyConfig(
         vehicle=args.vehicle,
         speed=args.speed,

@@ -25,10 +25,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     import json
 
+    from ridecast.cli.options import load_vehicle
     from ridecast.decouple import decoupling_report
-    from ridecast.vehicle import CORNERS, load_vehicle
+    from ridecast.vehicle import CORNERS
 
-    report = decoupling_report(load_vehicle(args.vehicle))
+    report = decoupling_report(load_vehicle(args.vehicle, "decouple"))
     if args.json:
         print(json.dumps(report.to_dict(), indent=2))
         return 0

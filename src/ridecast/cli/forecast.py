@@ -47,11 +47,11 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from ridecast import forecast as fc
+    from ridecast.cli.options import load_vehicle
     from ridecast.errors import InputError
     from ridecast.rig import read_rig
-    from ridecast.vehicle import load_vehicle
 
-    vehicle = load_vehicle(args.vehicle)
+    vehicle = load_vehicle(args.vehicle, "forecast")
     records = read_rig(args.directory, resample=args.resample)
     controller = None
     if args.controller:

@@ -40,13 +40,27 @@ def add_model_options(parser: argparse.ArgumentParser, default: str = "full8") -
     )
 
 
+def load_vehicle(name: str, command: str | None) -> Any:
+    """The vehicle ``name`` (preset or TOML file); unusual corner frequencies, a sign of a
+    unit slip (:func:`ridecast.models.frequency_warnings`), are said on stderr."""
+    import sys
+
+    from ridecast.models import frequency_warnings
+    from ridecast.vehicle import load_vehicle as load
+
+    vehicle = load(name)
+    prefix = f"ridecast {command}" if command else "ridecast"
+    for warning in frequency_warnings(vehicle):
+        print(f"{prefix}: warning: {warning}", file=sys.stderr)
+    return vehicle
+
+
 def build_model(args: argparse.Namespace):
     """The model selected by :func:`add_vehicle_option` and :func:`add_model_options`."""
     from ridecast.errors import InputError
     from ridecast.models import build
-    from ridecast.vehicle import load_vehicle
 
-    vehicle = load_vehicle(args.vehicle)
+    vehicle = load_vehicle(args.vehicle, getattr(args, "command", None))
     options = {}
     if args.model == "quarter":
         options["corner"] = args.corner or "front_left"

@@ -51,13 +51,14 @@ def run(args: argparse.Namespace) -> int:
     import json
 
     from ridecast import rig
+    from ridecast.cli.options import load_vehicle
     from ridecast.errors import InputError
-    from ridecast.vehicle import CORNERS, load_vehicle
+    from ridecast.vehicle import CORNERS
 
     problems = check_road_options(args)
     if problems:
         raise InputError("\n  ".join(problems))
-    vehicle = load_vehicle(args.vehicle)
+    vehicle = load_vehicle(args.vehicle, "rig")
     controller = None
     if args.controller:
         from ridecast.control import parse_controller

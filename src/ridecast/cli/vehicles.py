@@ -18,10 +18,11 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ridecast.cli.options import load_vehicle as load_and_check
     from ridecast.vehicle import load_vehicle, preset_names, preset_text
 
     if args.name:
-        vehicle = load_vehicle(args.name)  # validates a preset too
+        vehicle = load_and_check(args.name, "vehicles")  # validates a preset too
         is_preset = args.name in preset_names() and not args.name.endswith(".toml")
         print(preset_text(args.name) if is_preset else vehicle.to_toml(), end="")
         return 0
