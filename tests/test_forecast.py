@@ -370,7 +370,7 @@ def test_channel_errors_definitions():
     double = fc.channel_errors({"a": 2 * reference["a"], "zero": t}, reference)
     assert double["a"]["relative_rms_error"] == pytest.approx(1.0)
     assert double["a"]["peak_error"] == pytest.approx(1.0)
-    assert np.isnan(double["zero"]["relative_rms_error"])
+    assert double["zero"]["relative_rms_error"] is None  # JSON null, not NaN
 
 
 def test_bad_method_and_cli(tmp_path, paper_car_case, capsys):
@@ -418,7 +418,10 @@ def test_active_corners_decouple_exactly_too():
     errors = fc.channel_errors(closed.channels, reference)
     # The loop closed on the assembled car: exact up to the tyre identified from the rig
     # (spline integrals of the sprung acceleration, ~1e-5 of the tyre force): 2.5e-6.
-    assert max(e["relative_rms_error"] for e in errors.values()) < 1e-4
+    defined = [
+        e["relative_rms_error"] for e in errors.values() if e["relative_rms_error"] is not None
+    ]
+    assert max(defined) < 1e-4  # roll on identical tracks has no relative error (None)
 
 
 def test_cli_json_with_error(tmp_path, paper_car_case, capsys):
@@ -441,6 +444,30 @@ def test_cli_json_with_error(tmp_path, paper_car_case, capsys):
         assert data["error"][channel]["relative_rms_error"] == pytest.approx(
             values["relative_rms_error"], rel=1e-5, abs=1e-9
         )
+
+
+def test_cli_zero_reference_is_null_in_json_and_na_in_text(tmp_path, exact_case, capsys):
+    # Roll on identical tracks has a zero reference: its relative error is undefined. The
+    # JSON said NaN (not JSON: strict parsers refuse it), the text "nan%".
+    import json
+
+    from ridecast.cli import main
+
+    vehicle, records, _ = exact_case
+    directory = rig.write_rig(records, tmp_path / "rig")
+    (tmp_path / "car.toml").write_text(vehicle.to_toml())
+    argv = ["forecast", str(directory), "--vehicle", str(tmp_path / "car.toml"), "--error"]
+    assert main([*argv, "--json"]) == 0
+
+    def refuse(constant):
+        raise ValueError(f"{constant} is not JSON")
+
+    data = json.loads(capsys.readouterr().out, parse_constant=refuse)
+    assert data["error"]["roll_acc"]["relative_rms_error"] is None
+    assert data["error"]["heave_acc"]["relative_rms_error"] < 0.01
+    assert main(argv) == 0
+    roll = next(line for line in capsys.readouterr().out.splitlines() if "roll_acc" in line)
+    assert "n/a" in roll and "nan" not in roll
 
 
 def test_consistency_warnings(paper_car_case):

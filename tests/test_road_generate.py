@@ -316,3 +316,15 @@ def test_bad_arguments(kwargs, match):
     options = {"length": 100.0, "dx": DX, **kwargs}
     with pytest.raises(InputError, match=match):
         iso8608_profile(**options)
+
+
+def test_no_seed_is_the_default_seed_not_fresh_entropy():
+    # "Randomness only through explicit seeds": a road asked for without a seed is the
+    # DEFAULT_SEED road, the same every call (it was a different road every run).
+    from ridecast.names import DEFAULT_SEED
+
+    first = iso8608_profile("C", length=100.0, dx=0.05)
+    again = iso8608_profile("C", length=100.0, dx=0.05)
+    seeded = iso8608_profile("C", length=100.0, dx=0.05, seed=DEFAULT_SEED)
+    np.testing.assert_array_equal(first.left, again.left)
+    np.testing.assert_array_equal(first.left, seeded.left)

@@ -230,3 +230,14 @@ def test_controller_hook_routes_to_the_control_module(monkeypatch, wu2020):
     )
     assert command.run_simulation(model, inputs, controller="skyhook") == "controlled"
     assert seen["controller"] == "skyhook"
+
+
+def test_no_seed_runs_are_reproducible(capsys):
+    # Without --seed each run drew a new road: two runs gave 0.73 and 0.63 m/s^2 heave RMS.
+    argv = ["simulate", "--model", "quarter", "--road", "iso8608:C", "--duration", "1", "--json"]
+    runs = []
+    for _ in range(2):
+        assert main(argv) == 0
+        runs.append(json.loads(capsys.readouterr().out))
+    assert runs[0]["run"]["seed"] == 0
+    assert runs[0]["metrics"] == runs[1]["metrics"]

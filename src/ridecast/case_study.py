@@ -22,10 +22,10 @@ README erratum 9), all in :class:`CaseStudyConfig`:
   parallel with the passive spring and damper, limited as the paper says ("the force of each
   quarter suspension can be controlled from 200 to 2000 N"): |F| <= 2000 N and a 200 N dead
   band (:class:`ridecast.control.Actuator`);
-- the paper's tables are reproduced *in kind*: which corners change in which direction, the
-  natural frequencies; the paper's own values are printed beside ours. Ours cannot match
-  digit for digit: the paper's accelerations (std 5-8 m/s^2) are far above what any
-  passenger car shows on a class C road at road speeds (about 1 m/s^2).
+- the paper's tables are reproduced in form, the paper's own values printed beside ours:
+  the natural frequencies agree, many other entries do not (README erratum 9 lists which).
+  Ours cannot match digit for digit: the paper's accelerations (std 5-8 m/s^2) are far
+  above what any passenger car shows on a class C road at road speeds (about 1 m/s^2).
 
 Table numbering follows the paper: suspension No. i is the paper's corner i (1 front right,
 2 front left, 3 rear right, 4 rear left; :data:`ridecast.vehicle.PAPER_CORNER_INDEX`).
@@ -437,7 +437,8 @@ def _errata(report: Any, forecasts: dict) -> list[str]:
         "and F_p (statically indeterminate, README erratum 8): the forecast takes the rig's "
         "measured corner forces.",
         "The paper gives no corner, seat or tyre values, no speed, road realisation or control "
-        "law: its tables are reproduced in kind only (README erratum 9).",
+        "law: its tables are reproduced in form only; the natural frequencies agree, the "
+        "acceleration levels and several differences and orderings do not (README erratum 9).",
     ]
     paper = forecasts["passive"]["paper"].channels["pitch_acc"]
     naive = forecasts["passive"]["naive"].channels["pitch_acc"]
@@ -546,7 +547,7 @@ def format_tables(study: CaseStudy) -> str:
         for method, channels in study.errors[configuration].items():
             cells = "".join(
                 f"{100 * channels[c]['relative_rms_error']:>19.1f}%"
-                if c in channels
+                if c in channels and channels[c]["relative_rms_error"] is not None
                 else f"{'-':>20}"
                 for c in ERROR_CHANNELS
             )

@@ -807,11 +807,12 @@ def direct_simulation(
 def channel_errors(
     forecast_channels: dict[str, NDArray[np.float64]],
     reference: dict[str, NDArray[np.float64]],
-) -> dict[str, dict[str, float]]:
+) -> dict[str, dict[str, float | None]]:
     """Relative RMS error and relative peak error of each forecast channel.
 
     ``relative_rms_error = rms(f - r) / rms(r)``; ``peak_error = (max|f| - max|r|) / max|r|``
-    (signed); also ``rms_forecast`` and ``rms_reference`` [SI]. Only channels present in both.
+    (signed); None (JSON null) where the reference is zero, as roll on identical tracks;
+    also ``rms_forecast`` and ``rms_reference`` [SI]. Only channels present in both.
     """
     out = {}
     for name, values in forecast_channels.items():
@@ -826,10 +827,10 @@ def channel_errors(
         out[name] = {
             "relative_rms_error": float(np.sqrt(np.mean((f - ref) ** 2))) / rms_ref
             if rms_ref > 0
-            else float("nan"),
+            else None,
             "peak_error": (float(np.max(np.abs(f))) - peak_ref) / peak_ref
             if peak_ref > 0
-            else float("nan"),
+            else None,
             "rms_forecast": float(np.sqrt(np.mean(f**2))),
             "rms_reference": rms_ref,
         }

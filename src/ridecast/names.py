@@ -10,3 +10,7 @@ FORECAST_METHODS = ("paper", "paper-pre", "naive", "forces", "assembly")
 #: Default sample interval of a virtual rig (200 Hz: 20 samples per period at 10 Hz;
 #: ``ridecast.rig``, ``ridecast rig``). [s]
 RIG_SAMPLE_INTERVAL = 0.005
+
+#: Seed of a random road, or of a virtual rig's noise, when none is given: every result is
+#: reproducible. (A numpy Generator passed as the seed is used as it is.)
+DEFAULT_SEED = 0

@@ -160,7 +160,7 @@ def figure_forecast(study: Any, path: Path, configuration: str = "passive") -> N
                 time[window],
                 result.channels[channel][window],
                 lw=0.9,
-                label=f"{method} ({100 * error:.1f} % RMS error)",
+                label=method if error is None else f"{method} ({100 * error:.1f} % RMS error)",
             )
         ax.set_ylabel(f"{channel} [{unit}]")
         ax.legend(fontsize=7, ncol=2)
@@ -404,7 +404,9 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
                 [
                     method,
                     *(
-                        100 * channels[c]["relative_rms_error"] if c in channels else "-"
+                        100 * channels[c]["relative_rms_error"]
+                        if c in channels and channels[c]["relative_rms_error"] is not None
+                        else "-"
                         for c in ERROR_CHANNELS
                     ),
                 ]

@@ -69,7 +69,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ridecast.errors import InputError
-from ridecast.names import RIG_SAMPLE_INTERVAL
+from ridecast.names import DEFAULT_SEED, RIG_SAMPLE_INTERVAL
 from ridecast.simulate import static_state
 from ridecast.vehicle import CORNERS, Vehicle
 
@@ -917,7 +917,7 @@ def virtual_rig(
         channel (``sprung_acc``, ``unsprung_acc``, ``travel``, ``suspension_force``; the
         shaker displacement ``road`` is the commanded input and is kept exact). [-]
     seed
-        Seed or numpy Generator for the noise.
+        Seed or numpy Generator for the noise (None: :data:`ridecast.names.DEFAULT_SEED`).
     description
         Free text stored in ``rig.toml``.
     extra_models, lateral, lateral_velocity
@@ -950,6 +950,8 @@ def virtual_rig(
     )
     if controllers is None:
         controllers = {corner: controller for corner in CORNERS}
+    if seed is None:
+        seed = DEFAULT_SEED
     rng = np.random.default_rng(seed) if not isinstance(seed, np.random.Generator) else seed
     from ridecast.models import corner_masses, quarter_car
 

@@ -34,7 +34,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--error reference",
     )
     p.add_argument("--resample", action="store_true", help="resample a non-uniform time base")
-    p.add_argument("--error", action="store_true", help="compare with a direct simulation")
+    p.add_argument(
+        "--error",
+        action="store_true",
+        help="compare with a direct simulation of the vehicle file's full car on the rig's road "
+        "(corners the rig found different from the file count as error)",
+    )
     p.add_argument("--out", metavar="CSV", help="write the forecast channels to this CSV")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(func=run)
@@ -93,7 +98,10 @@ def run(args: argparse.Namespace) -> int:
         line = f"  {name:<22} {values['rms']:>10.4g} {values['peak']:>10.4g}"
         if args.error and name in summary["error"]:
             e = summary["error"][name]
-            line += f" {100 * e['relative_rms_error']:>8.1f}% {100 * e['peak_error']:>+8.1f}%"
+            if e["relative_rms_error"] is None:  # a zero reference (roll on identical tracks)
+                line += f" {'n/a':>9} {'n/a':>9}"
+            else:
+                line += f" {100 * e['relative_rms_error']:>8.1f}% {100 * e['peak_error']:>+8.1f}%"
         print(line)
     if "sigma" in result.details:
         s = result.details["sigma"]

@@ -6,6 +6,8 @@ import argparse
 import math
 from typing import Any
 
+from ridecast.names import DEFAULT_SEED
+
 
 def add_vehicle_option(parser: argparse.ArgumentParser, default: str = "wu2020") -> None:
     """``--vehicle NAME_OR_PATH``: a preset name (``ridecast vehicles``) or a TOML file."""
@@ -88,7 +90,9 @@ def add_road_options(
         "--road", metavar="iso8608:CLASS", help="random ISO 8608 road, e.g. iso8608:C"
     )
     road.add_argument("--road-file", metavar="CSV", help="road profile file (distance,left,right)")
-    parser.add_argument("--seed", type=int, default=None, help="seed of the random road")
+    parser.add_argument(
+        "--seed", type=int, default=None, help=f"seed of the random road ({DEFAULT_SEED})"
+    )
     if batch:
         parser.add_argument(
             "--lateral-road",
@@ -179,6 +183,13 @@ def _memory_problems(realizations: int, n_time: float, arrays: int) -> list[str]
     ]
 
 
+def used_seed(args: argparse.Namespace) -> int | None:
+    """The seed of the generated road (``--seed``, else the default); None for a road file."""
+    if args.road_file is not None:
+        return None
+    return DEFAULT_SEED if args.seed is None else args.seed
+
+
 def road_inputs(args: argparse.Namespace, vehicle: Any):
     """Wheel inputs for the options of :func:`add_road_options` (a batch for several
     realisations; :func:`ridecast.road.road_wheel_inputs`)."""
@@ -220,7 +231,7 @@ def run_description(
         "vehicle": model.vehicle.name,
         "model": model.name,
         "road": args.road if args.road is not None else args.road_file,
-        "seed": args.seed,
+        "seed": used_seed(args),
         "speed": args.speed,
         "duration": float(time[-1]),
         "dt": dt,

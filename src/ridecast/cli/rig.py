@@ -9,6 +9,7 @@ from ridecast.cli.options import (
     add_vehicle_option,
     check_road_options,
     road_inputs,
+    used_seed,
 )
 from ridecast.names import RIG_SAMPLE_INTERVAL
 
@@ -65,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
 
         controller = parse_controller(args.controller)
     inputs = road_inputs(args, vehicle)
-    source = args.road_file or f"{args.road} seed {args.seed}"
+    source = args.road_file or f"{args.road} seed {used_seed(args)}"
     description = (
         f"virtual rig: {vehicle.name}, road {source}, {args.speed:g} m/s, "
         f"controller {args.controller or 'passive'}, noise {args.noise:g}"

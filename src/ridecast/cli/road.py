@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from ridecast.names import DEFAULT_SEED
+
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser(
@@ -60,7 +62,9 @@ def register(subparsers) -> None:
         metavar=("LOW", "HIGH"),
         help="spatial band [cycles/m] (default 0.011 2.83, ISO 8608's octave bands)",
     )
-    source.add_argument("--seed", type=int, default=None, help="random seed (reproducible profile)")
+    source.add_argument(
+        "--seed", type=int, default=None, help=f"random seed (reproducible profile; {DEFAULT_SEED})"
+    )
     source.add_argument("--lateral-class", metavar="A-H", help="add lateral tracks of this class")
     source.add_argument("--lateral-gd0", type=float, metavar="M3", help="lateral G_d(n0) [m^3]")
     source.add_argument("--input", metavar="CSV", help="read this road file instead of generating")
@@ -121,6 +125,8 @@ def run(args: argparse.Namespace) -> int:
         for name, default in GENERATION.items():
             if getattr(args, name) is None:
                 setattr(args, name, default)
+        if args.seed is None:
+            args.seed = DEFAULT_SEED
         if args.road_class is None and args.gd0 is None:
             raise InputError("give --class A..H (or --gd0), or --input FILE")
         road_class = check_road_class(args.road_class) if args.road_class else None

@@ -72,6 +72,7 @@ from numpy.typing import NDArray
 from scipy import fft
 
 from ridecast.errors import InputError
+from ridecast.names import DEFAULT_SEED
 from ridecast.road.profile import RoadProfile
 from ridecast.road.spectrum import (
     REFERENCE_SPATIAL_FREQUENCY,
@@ -106,8 +107,12 @@ Method = Literal["harmonic", "filter"]
 
 
 def _rng(seed: int | np.random.Generator | None) -> np.random.Generator:
+    """The random generator of ``seed``: None is :data:`ridecast.names.DEFAULT_SEED`, so a
+    road is never drawn from fresh entropy unless a Generator so made is passed."""
     if isinstance(seed, np.random.Generator):
         return seed
+    if seed is None:
+        seed = DEFAULT_SEED
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer)):
         raise InputError(f"seed = {seed!r}: must be an integer, a numpy Generator or None")
     if seed is not None and seed < 0:
@@ -388,7 +393,7 @@ class ShapingFilterRoad:
     corner
         n_c. [cycles/m]
     seed
-        Integer seed or numpy Generator.
+        Integer seed or numpy Generator (None: :data:`ridecast.names.DEFAULT_SEED`).
     """
 
     def __init__(
@@ -515,7 +520,7 @@ def iso8608_profiles(
     description = (
         f"ISO 8608 class {name}, G_d(n0) = {level:g} m^3, w = {waviness:g}, "
         f"band {band[0]:g}-{band[1]:g} cycles/m, {correlation} tracks at B = {track_width:g} m, "
-        f"method {method}, seed {seed!r}"
+        f"method {method}, seed {DEFAULT_SEED if seed is None else seed!r}"
     )
     if method == "harmonic" and band[1] >= 0.5 / dx:
         description += f" (band clipped at the Nyquist frequency {0.5 / dx:g} cycles/m)"
@@ -566,7 +571,8 @@ def iso8608_profile(
         ``"isotropic"`` (coherence Omega B K_1(Omega B), Dodds & Robson 1973),
         ``"full"`` (right = left) or ``"independent"``.
     seed
-        Integer seed or numpy Generator; the same seed gives the same profile.
+        Integer seed or numpy Generator; the same seed gives the same profile (None:
+        :data:`ridecast.names.DEFAULT_SEED`).
     band
         (lower, upper) spatial frequencies of the harmonic generator [cycles/m]; default
         0.011-2.83, ISO 8608's octave bands (see module docstring). The filter generator

@@ -380,7 +380,7 @@ def road_wheel_inputs(
     road_file
         A road CSV file instead (:func:`ridecast.road.read_road_csv`).
     seed
-        Seed of the generated road (None: a different road every call).
+        Seed of the generated road (None: :data:`ridecast.names.DEFAULT_SEED`).
     realizations
         Independent generated roads (a batch), >= 1; 1 for a road file.
     lateral_class
