@@ -226,11 +226,14 @@ def test_every_problem_reported_at_once(tmp_path):
     assert "seat.z: unknown key" in message
     assert "body.mass = -1: must be > 0" in message
     assert "corners.front.tire_stiffness = -2: must be > 0" in message
-    # A missing key stops the build before the values are checked.
+    # A missing key (here a typo of it) stops the checks across fields, not those of the
+    # values given: the negative mass used to show only once the key was fixed.
     with pytest.raises(VehicleError) as info:
-        loads_vehicle(text.replace("cg_height = 0.55\n", ""))
+        loads_vehicle(text.replace("cg_height = 0.55\n", "cg_heigth = 0.55\n"))
     message = str(info.value)
-    assert "body.cg_height: missing" in message and "body.mass" not in message
+    assert "body.cg_heigth: unknown key" in message and "body.cg_height: missing" in message
+    assert "body.mass = -1: must be > 0" in message
+    assert message.count("corners.front.tire_stiffness = -2") == 1  # once per axle table
 
 
 def test_missing_and_unreadable_files(tmp_path, capsys):

@@ -401,9 +401,13 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "") -> Vehicle:
         merged[corner] = values
 
     # Unknown keys do not stop the value checks (so that one run reports every problem);
-    # anything missing or malformed does.
+    # anything missing or malformed stops the checks across fields, not those of the values
+    # that are there.
     if problems:
-        raise VehicleError([f"vehicle file {source or name!r}:", *unknown_keys, *problems])
+        present = _check_present(body_table, seat_table, merged, where)
+        raise VehicleError(
+            [f"vehicle file {source or name!r}:", *unknown_keys, *problems, *present]
+        )
 
     vehicle = Vehicle(
         name=name,
@@ -419,6 +423,28 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "") -> Vehicle:
     if problems:
         raise VehicleError([f"vehicle file {source or name!r}:", *problems])
     return vehicle
+
+
+def _check_present(
+    body: dict[str, Any],
+    seat: dict[str, Any] | None,
+    corners: dict[str, dict[str, Any]],
+    where: dict[str, str],
+) -> list[str]:
+    """The rules of each single value given (for a file that cannot make a vehicle)."""
+    problems: list[str] = []
+    for table, rules, prefix in ((body, _BODY_RULES, "body"), (seat or {}, _SEAT_RULES, "seat")):
+        for name, rule in rules.items():
+            if name in table:
+                problems += _check_number(f"{prefix}.{name}", table[name], rule)
+    reported = set()
+    for corner, values in corners.items():
+        for name, rule in _CORNER_RULES.items():
+            key = f"corners.{corner}.{name}"
+            if name in values and where.get(key, key) not in reported:
+                reported.add(where.get(key, key))  # an axle's value once, not per corner
+                problems += _check_number(where.get(key, key), values[name], rule)
+    return problems
 
 
 def _make_corner(values: dict[str, Any]) -> Corner:
