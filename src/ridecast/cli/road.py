@@ -166,7 +166,13 @@ def run(args: argparse.Namespace) -> int:
         summary["out"] = args.out
     if args.plot:
         try:
-            plot_psd(profile, args.plot, gd0=target, waviness=args.waviness)
+            plot_psd(
+                profile,
+                args.plot,
+                gd0=target,
+                waviness=args.waviness,
+                fit_band=tuple(summary["fit_band"]),
+            )
         except OSError as error:
             raise InputError(f"--plot {args.plot}: cannot write ({error.strerror})") from None
         summary["plot"] = args.plot

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ridecast.road.analysis import fit_iso8608, profile_psd
+from ridecast.road.analysis import DEFAULT_FIT_BAND, fit_iso8608, profile_psd
 from ridecast.road.profile import RoadProfile
 from ridecast.road.spectrum import ISO8608_CLASSES, REFERENCE_SPATIAL_FREQUENCY
 
@@ -19,13 +19,15 @@ def plot_psd(
     waviness: float = 2.0,
     frequency_range: tuple[float, float] = (0.01, 5.0),
     title: str | None = None,
+    fit_band: tuple[float, float] = DEFAULT_FIT_BAND,
 ) -> Path:
     """Plot the Welch PSD of the left and right tracks over the ISO 8608 class bands.
 
     The class limits are drawn as lines G_d(n_0)_limit (n / n_0)^-2 (ISO 8608:2016 class chart:
     boundaries at twice each geometric mean), with the class letters between them; the
-    target spectrum (if ``gd0`` is given) dashed; the fit of G_d(n_0) and w over 0.05-2
-    cycles/m in the legend. matplotlib is imported here (Agg canvas, no display needed).
+    target spectrum (if ``gd0`` is given) dashed; the fit of G_d(n_0) and w over
+    ``fit_band`` [cycles/m] (:func:`~ridecast.road.fit_iso8608`; ``road_summary`` gives the
+    band it fitted) in the legend. matplotlib is imported here (Agg canvas, no display needed).
 
     Returns
     -------
@@ -42,7 +44,7 @@ def plot_psd(
         raise InputError("plot: the profile's distance is not uniformly spaced")
     frequency, left = profile_psd(profile.left, dx)
     _, right = profile_psd(profile.right, dx)
-    fit_gd0, fit_w = fit_iso8608(frequency, 0.5 * (left + right))
+    fit_gd0, fit_w = fit_iso8608(frequency, 0.5 * (left + right), tuple(fit_band))
     figure = Figure(figsize=(7.0, 5.0))
     FigureCanvasAgg(figure)
     axes = figure.add_subplot()
@@ -72,7 +74,13 @@ def plot_psd(
             lw=1.2,
             label=f"target G_d(n0) = {gd0:.3g} m³, w = {waviness:g}",
         )
-    axes.plot([], [], " ", label=f"fit 0.05-2 c/m: G_d(n0) = {fit_gd0:.3g} m³, w = {fit_w:.2f}")
+    axes.plot(
+        [],
+        [],
+        " ",
+        label=f"fit {fit_band[0]:g}-{fit_band[1]:g} c/m: G_d(n0) = {fit_gd0:.3g} m³, "
+        f"w = {fit_w:.2f}",
+    )
     axes.set_xlim(*frequency_range)
     # Vertical range: the fitted line over the plot, a factor 30 either side (the PSD past
     # the band edge falls by many decades and would squeeze the classes).
