@@ -181,6 +181,11 @@ def test_simulate_controller_table(capsys):
         ("skyhook:c_sky=-2500", "c_sky [N s/m] = -2500.0: must be a finite number >= 0"),
         ("lqr:f_min=500,f_max=200", "f_min = 500.0 N must be below f_max = 200.0 N"),
         ("semi_skyhook:c_max=nan", "c_max [N s/m] = nan: must be a finite number"),
+        # Each asked the stepper for 64 762 to 2 000 000 RK4 steps per sample: a silent hang.
+        ("skyhook:c_sky=2000,time_constant=1e-9", "shortest actuator time_constant 1e-09 s"),
+        ("semi_skyhook:c_max=1e9", "needs RK4 steps of"),
+        # scipy's LinAlgWarning used to print (with its source path) before the message.
+        ("lqr:comfort_weight=1e300", "lqr: the Riccati equation"),
     ],
 )
 def test_simulate_bad_controller_exit_2_without_traceback(capsys, spec, message):
@@ -190,3 +195,4 @@ def test_simulate_bad_controller_exit_2_without_traceback(capsys, spec, message)
     captured = capsys.readouterr()
     assert captured.out == ""
     assert message in captured.err and "Traceback" not in captured.err
+    assert "Warning" not in captured.err

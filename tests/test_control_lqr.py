@@ -108,3 +108,17 @@ def test_road_reference_follows_a_road_offset(wu2020, reference):
     else:
         assert abs(travel) > 1e-3
         assert abs(force) > 10.0
+
+
+def test_unsolvable_riccati_is_an_error_not_a_scipy_warning(wu2020):
+    # Weights beyond floating point: scipy warned (LinAlgWarning, QZ failed) on stderr
+    # before ridecast's own message; now the message alone, with warnings made errors.
+    import warnings
+
+    from ridecast.errors import InputError
+
+    the_plant = plant(build(wu2020, "quarter"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(InputError, match="lqr: the Riccati equation"):
+            lqr_gain(the_plant, LQR(comfort_weight=1e300))

@@ -399,3 +399,19 @@ def test_stepper_reports_progress_to_the_end(road_c):
     simulate(build(vehicle, "quarter"), inputs, controller=law, progress=fractions.append)
     assert len(fractions) >= 50  # every 1 % of the 2001 samples
     assert np.all(np.diff(fractions) > 0) and fractions[-1] == 1.0
+
+
+def test_half_car_laws_are_per_axle(wu2020):
+    # The half car's axle lumps two wheels: a law on it acts per axle. On a left-right
+    # symmetric car, full7's heave and pitch are the half car's on the mean of the two
+    # tracks, so skyhook at 2500 N s/m per wheel on full7 is 5000 per axle on the half
+    # car, to rounding (linear law: the exact route on both).
+    profiles = iso8608_profiles("C", 240.0, 0.02, realizations=1, track_width=1.6, seed=4)
+    inputs = wheel_inputs(profiles, wu2020, speed=20.0, duration=5.0, dt=0.002)
+    full = simulate_controlled("full7", wu2020, inputs, Skyhook(c_sky=2500.0))
+    half = simulate_controlled("half", wu2020, inputs, Skyhook(c_sky=5000.0))
+    same = simulate_controlled("half", wu2020, inputs, Skyhook(c_sky=2500.0))
+    for channel in ("heave_acc", "pitch_acc"):
+        scale = np.max(np.abs(full[channel]))
+        assert np.max(np.abs(half[channel] - full[channel])) < 1e-9 * scale
+        assert np.max(np.abs(same[channel] - full[channel])) > 1e-2 * scale

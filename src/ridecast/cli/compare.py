@@ -26,7 +26,9 @@ def register(subparsers) -> None:
         "(ISO 2631-1 Wk), body accelerations, suspension travel, dynamic tyre load and "
         "actuator force and energy side by side. A controller is NAME[:key=value,...], e.g. "
         "skyhook:c_sky=2500,f_max=2000; parameters are the law's (see the ridecast.control "
-        "docs) plus the actuator's f_max [N], f_min [N] (dead band) and time_constant [s].",
+        "docs) plus the actuator's f_max [N], f_min [N] (dead band) and time_constant [s]. "
+        "On --model half a corner is an axle of two wheels: coefficients, limits and the "
+        "(max corner) figures are per axle.",
     )
     add_vehicle_option(parser)
     add_model_options(parser)

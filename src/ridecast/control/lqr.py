@@ -28,6 +28,7 @@ control applications, Automatica 33(10), 1781-1817, doi:10.1016/S0005-1098(97)00
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -84,14 +85,30 @@ def lqr_cost(plant: Plant, law: LQR) -> tuple[np.ndarray, np.ndarray, np.ndarray
 
 def lqr_gain(plant: Plant, law: LQR) -> LQRDesign:
     """The LQR gain of ``law`` on ``plant`` from ``scipy.linalg.solve_continuous_are``."""
-    q, n, r = lqr_cost(plant, law)
+    with np.errstate(over="ignore", invalid="ignore"):  # checked just below
+        q, n, r = lqr_cost(plant, law)
+    if not all(np.all(np.isfinite(m)) for m in (q, n, r)):
+        raise InputError("lqr: the weights overflow the cost matrices; check their magnitudes")
     a, b = plant.A, plant.B_force
-    try:
-        p_are = scipy.linalg.solve_continuous_are(a, b, q, r, s=n)
-    except (np.linalg.LinAlgError, ValueError) as error:
+    with warnings.catch_warnings(record=True) as caught:
+        # scipy warns (QZ iteration failed, ill-conditioned, invalid values) where the
+        # solution is not to be trusted: that is said as an error below, not printed.
+        warnings.simplefilter("always")
+        try:
+            p_are = scipy.linalg.solve_continuous_are(a, b, q, r, s=n)
+        except (np.linalg.LinAlgError, ValueError) as error:
+            raise InputError(
+                f"lqr: the Riccati equation has no stabilising solution ({error})"
+            ) from None
+    numerical = (scipy.linalg.LinAlgWarning, RuntimeWarning)
+    trouble = [str(w.message) for w in caught if issubclass(w.category, numerical)]
+    for other in (w for w in caught if not issubclass(w.category, numerical)):
+        warnings.warn_explicit(other.message, other.category, other.filename, other.lineno)
+    if trouble:
         raise InputError(
-            f"lqr: the Riccati equation has no stabilising solution ({error})"
-        ) from None
+            f"lqr: the Riccati equation could not be solved reliably ({trouble[0]}); check "
+            "the weights' magnitudes"
+        )
     gain = np.linalg.solve(r, b.T @ p_are + n.T)
     poles = np.linalg.eigvals(a - b @ gain)
     if not np.all(poles.real < 0):

@@ -30,6 +30,7 @@ import numpy as np
 
 from ridecast.control.feedback import Feedback
 from ridecast.control.laws import OnOffSkyhook
+from ridecast.errors import InputError
 
 #: Target |lambda| h per RK4 step (RK4 is stable to 2.78 on the real axis; at 0.5 the
 #: relative local error of a mode is about 0.5^5 / 120 = 3e-4 at that mode's own speed).
@@ -61,10 +62,31 @@ def has_jumps(feedback: Feedback) -> bool:
     )
 
 
+#: Shortest RK4 step [s] :func:`default_substeps` takes. A vehicle's ride has no dynamics
+#: this fast; a closed loop that needs shorter steps has an actuator time constant far below
+#: any real one or a damping coefficient beyond any damper (time_constant = 1e-9 s asked for
+#: 2 000 000 steps per 1 ms sample, and the run hung without a word).
+MIN_STEP = 1e-6
+
+
 def default_substeps(feedback: Feedback, dt: float) -> int:
     """RK4 steps per sample interval: |lambda| h <= :data:`STEP_SCALE`, and
-    h <= :data:`SWITCHING_STEP` when a force can jump."""
-    count = math.ceil(fastest_rate(feedback) * dt / STEP_SCALE)
+    h <= :data:`SWITCHING_STEP` when a force can jump; an error when that needs steps shorter
+    than :data:`MIN_STEP`."""
+    rate = fastest_rate(feedback)
+    if rate * MIN_STEP > STEP_SCALE:
+        lag = ""
+        if feedback.has_lag:
+            shortest = float(np.nanmin(feedback.time_constant))
+            lag = f" (shortest actuator time_constant {shortest:.3g} s)"
+        raise InputError(
+            f"the closed loop's fastest rate, {rate:.3g} 1/s{lag}, needs RK4 steps of "
+            f"{STEP_SCALE / rate:.2g} s, shorter than any vehicle's ride needs "
+            f"({MIN_STEP:g} s): an actuator time_constant far below dt (give none for an ideal "
+            "actuator) or a damping coefficient beyond any damper (c_max, c_sky, c_ground, LQR "
+            "gains)?"
+        )
+    count = math.ceil(rate * dt / STEP_SCALE)
     if has_jumps(feedback):
         count = max(count, math.ceil(dt / SWITCHING_STEP * (1.0 - 1e-9)))
     return max(1, count)
