@@ -76,18 +76,20 @@ def products_alone(
     lifted, steps, used = lifted_system(disc, ss.C[rows], (ss.D @ mapping)[rows])
     head, n = steps * len(rows), ss.A.shape[0]
     blocks = BLOCK_STEPS // steps
-    rng = np.random.default_rng(0)
+    buffers = []
+    for seed in range(threads):  # made before the clock starts, one generator each
+        z = np.zeros((blocks + 1, head + n + steps * used.size, count // threads))
+        z[:, head + n :] = np.random.default_rng(seed).uniform(-0.01, 0.01, z[:, head + n :].shape)
+        buffers.append(z)
 
-    def run(realizations: int) -> None:
-        z = np.zeros((blocks + 1, head + n + steps * used.size, realizations))
-        z[:, head + n :] = rng.uniform(-0.01, 0.01, z[:, head + n :].shape)
+    def run(z: np.ndarray) -> None:
         for _ in range(0, n_time, blocks * steps):
             for b in range(blocks):
                 np.matmul(lifted, z[b, head:], out=z[b + 1, : head + n])
             z[0, head : head + n] = z[blocks, head : head + n]
 
     with single_threaded_blas():
-        workers = [threading.Thread(target=run, args=(count // threads,)) for _ in range(threads)]
+        workers = [threading.Thread(target=run, args=(z,)) for z in buffers]
         t0 = time.perf_counter()
         for worker in workers:
             worker.start()

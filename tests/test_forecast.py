@@ -521,11 +521,21 @@ def test_consistency_warnings_on_the_units_of_travel(paper_car_case):
         sprung_acc=records.corners["rear_left"].sprung_acc / 9.81,
         unsprung_acc=records.corners["rear_left"].unsprung_acc / 9.81,
     )
-    changed = dataclasses.replace(
-        records, corners={**records.corners, "front_left": millimetres, "rear_left": in_g}
+    flipped = dataclasses.replace(
+        records.corners["rear_right"], travel=-records.corners["rear_right"].travel
     )
-    warnings = [w for w in fc.consistency_warnings(changed, vehicle) if "units of travel" in w]
-    assert len(warnings) == 2
+    changed = dataclasses.replace(
+        records,
+        corners={
+            **records.corners,
+            "front_left": millimetres,
+            "rear_left": in_g,
+            "rear_right": flipped,
+        },
+    )
+    warnings = [w for w in fc.consistency_warnings(changed, vehicle) if "the travel is" in w]
+    assert len(warnings) == 3
     assert warnings[0].startswith("front_left: the travel is 1e+03 times")
     assert warnings[1].startswith("rear_left: the travel is 9.8")
+    assert warnings[2].startswith("rear_right: the travel is anti-correlated")
     assert fc.consistency_warnings(records, vehicle) == []

@@ -43,8 +43,12 @@ def test_fit_of_exact_spectrum_and_scaled_chi_square():
     fits = np.array([fit_iso8608(n, exact * rng.exponential(size=n.size)) for _ in range(400)])
     assert np.mean(fits[:, 0]) / 1e-4 == pytest.approx(1.0, abs=0.03)  # s.e. ~0.5 %
     assert np.mean(fits[:, 1]) == pytest.approx(2.3, abs=0.02)
-    # The log fit's bias for chi^2_2 / 2 would be exp(psi(1)) = 0.56: far outside.
-    assert np.exp(special.digamma(1.0)) < 0.6
+    # A straight line through ln P is off by exp(E ln(chi^2_2 / 2)) = exp(psi(1)) = 0.56.
+    log_fits = [
+        np.exp(np.polyfit(np.log(n / 0.1), np.log(exact * rng.exponential(size=n.size)), 1)[1])
+        for _ in range(100)
+    ]
+    assert np.mean(log_fits) / 1e-4 == pytest.approx(np.exp(special.digamma(1.0)), rel=0.1)
 
 
 def test_fit_keeps_to_the_generated_band():
@@ -61,6 +65,18 @@ def test_fit_keeps_to_the_generated_band():
         assert gd0 == pytest.approx(1.0, abs=0.15), band
         assert waviness == pytest.approx(2.0, abs=0.15), band
         assert summaries[0]["fit_band"][0] >= min(band[0], 1.0)
+
+
+def test_coherence_rows_only_where_the_road_has_content():
+    # Outside a generated band there is nothing to estimate (the rows at 0.05-0.2 cycles/m of
+    # a 0.3-2.83 band compared noise with the model); a road too short for 16 segments of 16
+    # samples gives no rows (one 10 m segment gave "1.000, model 0.000").
+    band = (0.3, 2.83)
+    summary = road_summary(iso8608_profile("C", 1000.0, 0.05, seed=1, band=band), band=band)
+    assert [row["spatial_frequency"] for row in summary["coherence"]] == [0.5, 1.0]
+    assert summary["fit_band"][0] > band[0]  # two bins inside the band's edge
+    short = road_summary(iso8608_profile("C", 10.0, 0.5, seed=1))
+    assert short["coherence_segments"] < 16 and short["coherence"] == []
 
 
 def test_coherence_of_independent_short_roads_is_near_zero():

@@ -214,6 +214,8 @@ def test_events():
         (lambda: cosine_bump(0.08, 0.3, length=20.0, dx=0.2), "bump_length"),
         (lambda: pothole(0.04, 0.005, dx=0.01), "pothole_length"),
         (lambda: sine_road(0.01, 0.015, dx=0.01), "wavelength"),
+        # exactly 2 dx at phase 0 samples the zeros: a flat road (3.5e-14 m)
+        (lambda: sine_road(0.01, 0.02, dx=0.01), "wavelength"),
         (lambda: chirp_road(0.01, 1.0, 0.01, dx=0.01), "shortest wavelength"),
     ],
 )
@@ -223,10 +225,11 @@ def test_events_the_grid_cannot_carry_are_refused(make, name):
 
 
 def test_events_at_the_sampling_limits_are_kept():
-    # The main lobe just below the Nyquist frequency: 4 samples per bump, 2 per wavelength.
+    # The main lobe at or just below the Nyquist frequency: 4 samples per bump, 2 per
+    # pothole, 2.5 per wavelength (a sine at 2.5 dx still reaches 95 % of its amplitude).
     assert cosine_bump(0.08, 1.0, position=1.0, length=2.0, dx=0.25).left.max() == 0.08
     assert pothole(0.04, 0.02, position=1.0, length=2.0, dx=0.01).left.min() == -0.04
-    assert sine_road(0.01, 0.02, phase=np.pi / 2, dx=0.01).left.max() == 0.01
+    assert sine_road(0.01, 0.025, dx=0.01).left.max() > 0.0095
 
 
 def test_profile_event_interpolated_at_speed():

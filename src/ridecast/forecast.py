@@ -257,11 +257,13 @@ KINEMATIC_CHECK_BAND = (1.0, 20.0)
 KINEMATIC_CHECK_RATIO = 2.0
 
 
-def _kinematic_ratio(time: NDArray, travel: NDArray, relative_acc: NDArray) -> float | None:
-    """RMS of s over RMS of the second integral of z_s'' - z_u'', both band-passed to
-    :data:`KINEMATIC_CHECK_BAND` (s = z_s - z_u, so 1 for a consistent record; integrating
-    the accelerations, not differentiating the travel, keeps the noise down); None when the
-    record cannot tell."""
+def _kinematic_check(
+    time: NDArray, travel: NDArray, relative_acc: NDArray
+) -> tuple[float, float] | None:
+    """RMS of s over RMS of the second integral of z_s'' - z_u'', and their correlation,
+    both band-passed to :data:`KINEMATIC_CHECK_BAND` (s = z_s - z_u, so 1 and 1 for a
+    consistent record; integrating the accelerations, not differentiating the travel, keeps
+    the noise down); None when the record cannot tell."""
     from scipy import signal
     from scipy.interpolate import CubicSpline
 
@@ -274,9 +276,11 @@ def _kinematic_ratio(time: NDArray, travel: NDArray, relative_acc: NDArray) -> f
     measured = signal.sosfiltfilt(sections, travel)
     integrated = signal.sosfiltfilt(sections, integrated)
     rms_integrated = float(np.sqrt(np.mean(integrated**2)))
-    if rms_integrated == 0.0:
+    rms_measured = float(np.sqrt(np.mean(measured**2)))
+    if rms_integrated == 0.0 or rms_measured == 0.0:
         return None
-    return float(np.sqrt(np.mean(measured**2))) / rms_integrated
+    correlation = float(np.mean(measured * integrated)) / (rms_measured * rms_integrated)
+    return rms_measured / rms_integrated, correlation
 
 
 def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
@@ -293,8 +297,9 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
       flipped: every method would take the force the wrong way round);
     - the travel and the second integral of sprung_acc - unsprung_acc (of its cubic
       spline), which are equal (s = z_s - z_u), differ in RMS by more than a factor of
-      :data:`KINEMATIC_CHECK_RATIO` in :data:`KINEMATIC_CHECK_BAND`: a unit slip (travel in
-      mm read as m gives 1000; it made the assembly forecast 140 times too small, silently).
+      :data:`KINEMATIC_CHECK_RATIO` in :data:`KINEMATIC_CHECK_BAND`, a unit slip (travel in
+      mm read as m gives 1000; it made the assembly forecast 140 times too small, silently),
+      or are anti-correlated, a flipped travel sign.
     """
     from ridecast.models import corner_masses
 
@@ -318,14 +323,21 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
         )
     for corner in CORNERS:
         record = records.corners[corner]
-        ratio = _kinematic_ratio(
+        check = _kinematic_check(
             records.time, record.travel, record.sprung_acc - record.unsprung_acc
         )
-        if ratio is not None and not 1 / KINEMATIC_CHECK_RATIO <= ratio <= KINEMATIC_CHECK_RATIO:
+        ratio, correlation = check if check is not None else (1.0, 1.0)
+        if correlation < 0:
+            warnings.append(
+                f"{corner}: the travel is anti-correlated with the second integral of "
+                "sprung_acc - unsprung_acc, which it equals (travel = z_s - z_u, positive in "
+                "extension): is its sign flipped?"
+            )
+        elif not 1 / KINEMATIC_CHECK_RATIO <= ratio <= KINEMATIC_CHECK_RATIO:
             warnings.append(
                 f"{corner}: the travel is {ratio:.3g} times the second integral of sprung_acc "
                 "- unsprung_acc, which it equals (travel = z_s - z_u): are the units of travel "
-                "and of the accelerations right? (travel in mm read as m gives 1000, "
+                "and of the accelerations right? (travel in mm read as m gives 1000, both "
                 "accelerations in g read as m/s^2 9.81)"
             )
         if record.suspension_force is None:

@@ -223,6 +223,9 @@ def frequency_warnings(vehicle: Vehicle) -> list[str]:
     for corner in CORNERS:
         spec = vehicle.corners[corner]
         k_s, k_t = spec.spring_stiffness, spec.tire_stiffness
+        values = (k_s, k_t, spec.unsprung_mass, masses[corner])
+        if not all(math.isfinite(v) and v > 0 for v in values):
+            continue  # not a vehicle file's corner (those are checked positive and finite)
         body = math.sqrt(k_s * k_t / (k_s + k_t) / masses[corner]) / (2.0 * math.pi)
         wheel = math.sqrt((k_s + k_t) / spec.unsprung_mass) / (2.0 * math.pi)
         for name, value, (low, high) in (

@@ -21,6 +21,10 @@ from ridecast.road.spectrum import REFERENCE_SPATIAL_FREQUENCY, classify_gd0, is
 #: Band of the fit of G_d(n_0) and w. [cycles/m]
 DEFAULT_FIT_BAND: tuple[float, float] = (0.05, 2.0)
 
+#: Variance in the fit band below which a road is flat (1 nm RMS, below any profilometer's
+#: resolution): nothing to fit. [m^2]
+FLAT_VARIANCE = 1e-18
+
 #: Spatial frequencies at which the summary reports the left/right coherence. [cycles/m]
 SUMMARY_COHERENCE_FREQUENCIES: tuple[float, ...] = (0.05, 0.1, 0.2, 0.5, 1.0)
 
@@ -100,7 +104,9 @@ def fit_iso8608(
 
     Maximum likelihood (the Whittle fit): a Welch estimate is the PSD times a chi-square
     variable over its degrees of freedom, and minimising sum(dn / n (ln G + P / G)) over the
-    estimates P in ``band`` is unbiased whatever the number of segments averaged. Each
+    estimates P in ``band`` is unbiased whatever the number of segments averaged (on roads of
+    100 m or more: shorter segments leak the steep spectrum's power upwards through the Hann
+    window, +8 % at 50 m, +11 % at 30 m). Each
     estimate is weighted by dn / n so that every octave counts equally (as a fit to
     octave-band values does; an unweighted fit of a linearly spaced estimate is dominated by
     the top octave). A least-squares line through ln P, the usual shortcut, is biased low
@@ -118,10 +124,14 @@ def fit_iso8608(
             "profile or a finer resolution"
         )
     estimate = g[inside]
-    if not np.all(np.isfinite(estimate)) or np.any(estimate < 0.0) or not np.any(estimate > 0):
+    if not np.all(np.isfinite(estimate)) or np.any(estimate < 0.0):
         raise InputError(
-            f"fit band {band!r} cycles/m: the PSD estimate there must be finite, non-negative "
-            "and not all zero (a flat road has no roughness to fit)"
+            f"fit band {band!r} cycles/m: the PSD estimate there must be finite and non-negative"
+        )
+    if float(np.sum(estimate)) * float(n[1] - n[0]) < FLAT_VARIANCE:
+        raise InputError(
+            f"fit band {band!r} cycles/m: no roughness there (variance under "
+            f"{FLAT_VARIANCE:g} m^2): a flat road, or one with content only outside the band"
         )
     positive = estimate > 0.0
     weight = 1.0 / n[inside]
@@ -136,7 +146,7 @@ def fit_iso8608(
     def slope(w: float) -> float:
         return float(softmax(log_terms + w * x) @ x) - mean_x
 
-    low, high = -20.0, 20.0
+    low, high = -100.0, 100.0
     if not slope(low) < 0.0 < slope(high):
         raise InputError(
             f"fit band {band!r} cycles/m: no waviness in {low:g}..{high:g} fits this PSD"
@@ -221,9 +231,10 @@ def road_summary(
         (the part the estimate covers, up to the Nyquist frequency 1 / (2 dx)),
         ``estimated_class``; each track's ``grade`` (slope of its least-squares line) and RMS
         about that line [m]; ``coherence``: at each of ``coherence_at`` that the estimate
-        resolves (two bins up), the Welch magnitude-squared coherence averaged over
-        ``coherence_segments`` (>= :data:`COHERENCE_SEGMENTS`, shorter segments on a short
-        road; biased up by about 1 / segments), its square root, and (when the track width is
+        resolves (two bins up; inside ``band``), the Welch magnitude-squared coherence
+        averaged over ``coherence_segments`` (shorter segments on a short road; biased up by
+        about 1 / segments; no rows when a road too short for 16-sample segments gives fewer
+        than :data:`COHERENCE_SEGMENTS`), its square root, and (when the track width is
         known) the model's gamma and gamma^2 (``coherence_model`` names it). The same for
         the lateral tracks when the profile has them.
     """
@@ -232,9 +243,12 @@ def road_summary(
     _, psd_right = profile_psd(profile.right, dx)
     covered = (max(fit_band[0], float(frequency[1])), min(fit_band[1], float(frequency[-1])))
     if band is not None:
-        overlap = (max(covered[0], band[0]), min(covered[1], band[1]))
+        # Two bins inside a generated band's edge: the Hann window leaks part of the edge
+        # bins' power out of the band (a fit to 0.1 cycles/m read 200 m roads 6 % low).
+        inner = (band[0] + 2.0 * float(frequency[1]), band[1] - 2.0 * float(frequency[1]))
+        overlap = (max(covered[0], inner[0]), min(covered[1], inner[1]))
         if overlap[1] < 2.0 * overlap[0]:  # less than an octave in common: fit the band
-            overlap = (max(band[0], float(frequency[1])), min(band[1], float(frequency[-1])))
+            overlap = (max(inner[0], float(frequency[1])), min(inner[1], float(frequency[-1])))
         covered = overlap
     gd0, fitted_waviness = fit_iso8608(frequency, 0.5 * (psd_left + psd_right), covered)
     width = track_width if track_width is not None else profile.track_width
@@ -251,7 +265,9 @@ def road_summary(
         **_grade_and_rms(profile.distance, profile.right, "right"),
     }
     model_waviness = fitted_waviness if waviness is None else waviness
-    summary.update(_coherence_rows(profile, dx, coherence_at, width, correlation, model_waviness))
+    summary.update(
+        _coherence_rows(profile, dx, coherence_at, width, correlation, model_waviness, band)
+    )
     if profile.has_lateral:
         _, lateral_left = profile_psd(profile.left_lateral, dx)
         _, lateral_right = profile_psd(profile.right_lateral, dx)
@@ -287,6 +303,7 @@ def _coherence_rows(
     width: float | None,
     correlation: str,
     waviness: float,
+    band: tuple[float, float] | None,
 ) -> dict[str, Any]:
     if correlation not in ("isotropic", "full", "independent"):
         raise InputError(
@@ -308,8 +325,11 @@ def _coherence_rows(
         width = None  # no isotropic surface has this w: no model
     model_name = f"isotropic, w = {waviness:.3g}" if correlation == "isotropic" else correlation
     rows = []
-    for n in coherence_at:
-        if not 2.0 * coherence_frequency[1] <= n <= coherence_frequency[-1]:
+    lowest, highest = 2.0 * coherence_frequency[1], coherence_frequency[-1]
+    if band is not None:  # no content outside a generated band: nothing to estimate there
+        lowest, highest = max(lowest, band[0]), min(highest, band[1])
+    for n in coherence_at if segments(nperseg) >= COHERENCE_SEGMENTS else ():
+        if not lowest <= n <= highest:
             continue
         estimate = float(np.interp(n, coherence_frequency, squared))
         row = {

@@ -5,7 +5,7 @@ Profiles (functions of distance, returned as :class:`RoadProfile` on a uniform g
 where the event lies: "both" (left = right), "left" or "right" (the other track flat), or
 "opposite" (right = -left: a roll/warp input). A feature the grid cannot carry is refused,
 not lost or aliased: the main lobe of its spectrum must lie below the Nyquist frequency
-1 / (2 dx), so a bump is at least 4 dx long, a pothole 2 dx, a wavelength 2 dx. At these
+1 / (2 dx), so a bump is at least 4 dx long, a pothole 2 dx, a wavelength over 2 dx. At these
 limits the samples can still miss the peak (a bump 4 dx long starting half a sample off the
 grid peaks 15 % low): give a feature ten samples or more for its true shape.
 
@@ -51,11 +51,14 @@ def _grid(length: float, dx: float) -> NDArray[np.float64]:
     return np.arange(round(steps) + 1) * dx
 
 
-def _resolved(name: str, extent: float, dx: float, lobe: float, unit_of: str) -> None:
+def _resolved(
+    name: str, extent: float, dx: float, lobe: float, unit_of: str, strict: bool = False
+) -> None:
     """Refuse a feature whose spectrum's main lobe (up to ``lobe`` / extent cycles/m) is
-    above the profile's Nyquist frequency 1 / (2 dx): the sampled profile would lose it or
-    alias it (a 5 mm pothole at dx = 1 cm has no sample inside)."""
-    if extent < 2.0 * lobe * dx:
+    above the profile's Nyquist frequency 1 / (2 dx), or at it when ``strict`` (a sine of
+    wavelength 2 dx can be sampled at its zeros): the sampled profile would lose it or alias
+    it (a 5 mm pothole at dx = 1 cm has no sample inside)."""
+    if extent < 2.0 * lobe * dx or (strict and extent <= 2.0 * lobe * dx):
         raise InputError(
             f"{name} = {extent:g} m: too short for dx = {dx:g} m (its {unit_of} needs "
             f"{name} >= {2.0 * lobe:g} dx); use dx <= {extent / (2.0 * lobe):g} m"
@@ -240,7 +243,7 @@ def sine_road(
     amplitude = _finite("amplitude", amplitude, "m")
     wavelength = _positive("wavelength", wavelength, "m")
     x = _grid(length, dx)
-    _resolved("wavelength", wavelength, dx, 1.0, "spatial frequency, 1 / wavelength,")
+    _resolved("wavelength", wavelength, dx, 1.0, "spatial frequency, 1 / wavelength,", True)
     z = amplitude * np.sin(2.0 * np.pi * x / wavelength + float(phase))
     return _on_tracks(x, z, track, f"sine a = {amplitude:g} m, wavelength {wavelength:g} m")
 
@@ -303,6 +306,7 @@ def chirp_road(
         dx,
         1.0,
         "spatial frequency, 1 / wavelength,",
+        True,
     )
     phase, _ = _chirp_phase(x, first, last, float(length), method)
     return _on_tracks(
