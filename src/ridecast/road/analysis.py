@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ridecast.errors import InputError
+from ridecast.road.generate import CORRELATIONS
 from ridecast.road.profile import RoadProfile
 from ridecast.road.spectrum import REFERENCE_SPATIAL_FREQUENCY, classify_gd0, isotropic_coherence
 
@@ -110,7 +111,8 @@ def fit_iso8608(
     estimate is weighted by dn / n so that every octave counts equally (as a fit to
     octave-band values does; an unweighted fit of a linearly spaced estimate is dominated by
     the top octave). A least-squares line through ln P, the usual shortcut, is biased low
-    by the log of a chi-square variable: -24 % for one 100 m segment of a class C road.
+    by the log of a chi-square variable: -24 % in theory for one 100 m segment of a class C
+    road, -21 % measured over 48 roads.
     """
     from scipy.optimize import brentq
     from scipy.special import logsumexp, softmax
@@ -219,7 +221,7 @@ def road_summary(
         B for the model coherence (default the profile's). [m]
     band, waviness, correlation
         How the road was generated, when it was: the fit keeps to the part of ``fit_band``
-        inside ``band`` [cycles/m] (all of ``band`` when the two do not overlap by an
+        two bins inside ``band`` [cycles/m] (all of that when the two do not overlap by an
         octave), and the model coherence is that of ``correlation`` with ``waviness``
         (default: the fitted w; "isotropic" for a measured road).
 
@@ -305,10 +307,8 @@ def _coherence_rows(
     waviness: float,
     band: tuple[float, float] | None,
 ) -> dict[str, Any]:
-    if correlation not in ("isotropic", "full", "independent"):
-        raise InputError(
-            f"correlation = {correlation!r}: must be one of isotropic, full, independent"
-        )
+    if correlation not in CORRELATIONS:
+        raise InputError(f"correlation = {correlation!r}: must be one of {', '.join(CORRELATIONS)}")
     n_points = profile.n_points
     tracks = np.asarray(profile.left).size // n_points  # a batch averages every realisation
 
