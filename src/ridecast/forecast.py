@@ -257,6 +257,19 @@ KINEMATIC_CHECK_BAND = (1.0, 20.0)
 KINEMATIC_CHECK_RATIO = 2.0
 
 
+def _band_pass(time: NDArray, band: tuple[float, float]) -> tuple[NDArray | None, float]:
+    """The zero-phase band-pass of the record checks and fits: 2nd-order Butterworth
+    sections over ``band`` [Hz], its upper edge at most 0.3 x the sample rate; and that edge.
+    None when the edge is not above the lower one by half an octave."""
+    from scipy import signal
+
+    fs = 1.0 / float(time[1] - time[0])
+    high = min(band[1], 0.3 * fs)
+    if high < 1.5 * band[0]:
+        return None, high
+    return signal.butter(2, (band[0], high), "bandpass", fs=fs, output="sos"), high
+
+
 def _kinematic_check(
     time: NDArray, travel: NDArray, relative_acc: NDArray
 ) -> tuple[float, float] | None:
@@ -267,11 +280,9 @@ def _kinematic_check(
     from scipy import signal
     from scipy.interpolate import CubicSpline
 
-    fs = 1.0 / float(time[1] - time[0])
-    low, high = KINEMATIC_CHECK_BAND[0], min(KINEMATIC_CHECK_BAND[1], 0.3 * fs)
-    if high <= 2.0 * low or time.size < 100:
+    sections, high = _band_pass(time, KINEMATIC_CHECK_BAND)
+    if sections is None or high <= 2.0 * KINEMATIC_CHECK_BAND[0] or time.size < 100:
         return None
-    sections = signal.butter(2, (low, high), "bandpass", fs=fs, output="sos")
     integrated = CubicSpline(time, relative_acc).antiderivative(2)(time)
     measured = signal.sosfiltfilt(sections, travel)
     integrated = signal.sosfiltfilt(sections, integrated)
@@ -593,7 +604,8 @@ def identify_tire(
     from scipy.optimize import lsq_linear
 
     fs = 1.0 / float(time[1] - time[0])
-    low, high = TIRE_FIT_BAND[0], min(TIRE_FIT_BAND[1], 0.3 * fs)
+    low = TIRE_FIT_BAND[0]
+    sections, high = _band_pass(time, TIRE_FIT_BAND)
     if high < TIRE_FIT_MIN_UPPER:
         raise InputError(
             f"rig record: a sample rate of {fs:g} Hz is too low to identify the tyre (it needs "
@@ -606,7 +618,6 @@ def identify_tire(
             f"cycles: it needs {TIRE_FIT_CYCLES / low:.3g} s, {TIRE_FIT_CYCLES} periods of the "
             f"fit band's lower edge {low:g} Hz)"
         )
-    sections = signal.butter(2, (low, high), "bandpass", fs=fs, output="sos")
     body = CubicSpline(time, sprung_acc)
     wheel_velocity = body.antiderivative(1)(time) - spline_rate(time, travel)
     wheel_displacement = body.antiderivative(2)(time) - travel
