@@ -69,7 +69,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ridecast.errors import InputError
-from ridecast.names import DEFAULT_SEED, RIG_SAMPLE_INTERVAL
+from ridecast.names import RIG_SAMPLE_INTERVAL
 from ridecast.simulate import static_state
 from ridecast.vehicle import CORNERS, Vehicle
 
@@ -950,9 +950,9 @@ def virtual_rig(
     )
     if controllers is None:
         controllers = {corner: controller for corner in CORNERS}
-    if seed is None:
-        seed = DEFAULT_SEED
-    rng = np.random.default_rng(seed) if not isinstance(seed, np.random.Generator) else seed
+    from ridecast.road.generate import random_generator
+
+    rng = random_generator(seed)
     from ridecast.models import corner_masses, quarter_car
 
     masses = corner_masses(vehicle)

@@ -106,9 +106,10 @@ Correlation = Literal["isotropic", "full", "independent"]
 Method = Literal["harmonic", "filter"]
 
 
-def _rng(seed: int | np.random.Generator | None) -> np.random.Generator:
-    """The random generator of ``seed``: None is :data:`ridecast.names.DEFAULT_SEED`, so a
-    road is never drawn from fresh entropy unless a Generator so made is passed."""
+def random_generator(seed: int | np.random.Generator | None) -> np.random.Generator:
+    """The random generator of ``seed`` (a road's, a virtual rig's noise): None is
+    :data:`ridecast.names.DEFAULT_SEED`, so nothing is drawn from fresh entropy unless a
+    Generator so made is passed; a bool, a non-integer or a negative seed is an error."""
     if isinstance(seed, np.random.Generator):
         return seed
     if seed is None:
@@ -415,7 +416,7 @@ class ShapingFilterRoad:
         self.dx = float(dx)
         self.corner = check_band((corner, corner * 2.0))[0]
         self.correlation = correlation
-        self._rng = _rng(seed)
+        self._rng = random_generator(seed)
         self._last: list[float | None] = [None, None]
         self.distance = 0.0
 
@@ -479,7 +480,7 @@ def iso8608_profiles(
     lateral_level = None
     if lateral_class is not None or lateral_gd0 is not None:
         lateral_level = resolve_gd0(lateral_class, lateral_gd0)
-    rng = _rng(seed)
+    rng = random_generator(seed)
     levels = [(level, waviness)]
     if lateral_level is not None:
         # Lateral roughness: ISO 8608 shape with w = 2 (Wu 2020, Section 3).
