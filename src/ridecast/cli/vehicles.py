@@ -18,16 +18,16 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ridecast.cli.options import load_vehicle as load_and_check
-    from ridecast.vehicle import load_vehicle, preset_names, preset_text
+    from ridecast.cli.options import load_vehicle
+    from ridecast.vehicle import preset_names, preset_text
 
     if args.name:
-        vehicle = load_and_check(args.name, "vehicles")  # validates a preset too
+        vehicle = load_vehicle(args.name, "vehicles")  # validates a preset too
         is_preset = args.name in preset_names() and not args.name.endswith(".toml")
         print(preset_text(args.name) if is_preset else vehicle.to_toml(), end="")
         return 0
     for name in preset_names():
-        vehicle = load_vehicle(name)
+        vehicle = load_vehicle(name, "vehicles")
         seat = "seat" if vehicle.seat is not None else "no seat"
         print(
             f"{name:<10} {vehicle.body.mass:7.1f} kg, wheelbase {vehicle.wheelbase:.3f} m, "
