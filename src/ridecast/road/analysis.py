@@ -105,9 +105,10 @@ def fit_iso8608(
 
     Maximum likelihood (the Whittle fit): a Welch estimate is the PSD times a chi-square
     variable over its degrees of freedom, and minimising sum(dn / n (ln G + P / G)) over the
-    estimates P in ``band`` is unbiased whatever the number of segments averaged (on roads of
-    100 m or more: shorter segments leak the steep spectrum's power upwards through the Hann
-    window, +8 % at 50 m, +11 % at 30 m). Each
+    estimates P in ``band`` is unbiased whatever the number of segments averaged (down to
+    roads of about 50 m; shorter segments leak the steep spectrum's power upwards through the
+    Hann window: over 200 class C roads, 50 m read 1.00 +- 0.03 of the target, 30 m
+    1.09 +- 0.03). Each
     estimate is weighted by dn / n so that every octave counts equally (as a fit to
     octave-band values does; an unweighted fit of a linearly spaced estimate is dominated by
     the top octave). A least-squares line through ln P, the usual shortcut, is biased low
