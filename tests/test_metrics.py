@@ -67,16 +67,69 @@ def test_dynamic_load_coefficient_and_travel():
 # ------------------------------------------------------------------ a_w, VDV, MTVV closed forms
 
 
+def _steady_part(metric, x: np.ndarray, power: int, t1: float, fs: float = FS) -> float:
+    """The metric over [t1, T] of a causally weighted record: ``metric**power`` is an
+    integral over time (a_w^2 T, VDV^4) and the record's prefix weights as the prefix
+    (causal), so the steady part is (m(T)^p w(T) - m(t1)^p w(t1)) / (w(T) - w(t1)), with
+    w = T for a_w and 1 for VDV. A zero-mean record (whole periods) keeps both routes'
+    start at rest."""
+    n1, n = round(t1 * fs), x.shape[-1]
+    whole, prefix = metric(x) ** power, metric(x[:n1]) ** power
+    if power == 2:  # mean square: weight by duration
+        return float(((whole * n - prefix * n1) / (n - n1)) ** (1 / power))
+    return float((whole - prefix) ** (1 / power))
+
+
 @pytest.mark.parametrize(("weighting", "frequency"), [("Wk", 5.0), ("Wd", 1.0), ("We", 2.0)])
-def test_weighted_rms_of_sinusoid_fft_route_is_exact(weighting, frequency):
-    # a_w = A |W(f)| / sqrt2 for a sinusoid. The record holds whole periods, so f is an FFT
-    # bin and the frequency-domain weighting is exact: only rounding error remains.
+def test_weighted_rms_of_sinusoid_fft_route_is_the_exact_weighting(weighting, frequency):
+    # a_w = A |W(f)| / sqrt2 for a sinusoid in steady state. The FFT route applies the
+    # analogue W exactly (no warping) as a causal convolution, so once the band-limiting
+    # transient has died out (e^-53 after 30 s) only rounding remains.
     amplitude = 1.7
-    x = _sine(amplitude, frequency, 8.0)
+    x = _sine(amplitude, frequency, 60.0)
     expected = amplitude * abs(metrics.frequency_weighting(weighting, frequency)) / math.sqrt(2)
-    assert metrics.weighted_rms(x, FS, weighting, method="fft") == pytest.approx(
-        expected, rel=1e-10
-    )
+    steady = _steady_part(lambda a: metrics.weighted_rms(a, FS, weighting, method="fft"), x, 2, 30)
+    assert steady == pytest.approx(expected, rel=1e-9)
+
+
+def test_fft_route_is_causal_not_circular():
+    # The weighted prefix of a record is the prefix of the weighted record (both of zero
+    # mean, so both start at rest): the zero padding makes the spectral product a linear
+    # convolution. A circular one (no padding) weights the step from the record's end back
+    # to its start, and at 200 Hz a 1.98 Hz sine's weighted peak came out 48 % high.
+    # The weighting cut off at the Nyquist frequency is causal only for signals without
+    # content there (white noise at 200 Hz: 1e-3 of its peak), so the record is band-limited
+    # (a 20 Hz Butterworth low-pass, -84 dB at 50 Hz).
+    from scipy import signal
+
+    rng = np.random.default_rng(8041)
+    fs, n1 = 200.0, 3000
+    low_pass = signal.butter(8, 20.0, fs=fs, output="sos")
+    x = signal.sosfiltfilt(low_pass, rng.normal(size=5000))
+    x[:n1] -= x[:n1].mean()
+    x[n1:] -= x[n1:].mean()
+    whole = metrics.weight_signal(x, fs, "Wk", method="fft")
+    prefix = metrics.weight_signal(x[:n1], fs, "Wk", method="fft")
+    # Without the padding: 0.2 of the peak at the start. The prefix's last 0.1 s is left out:
+    # its end is a step, whose content at the Nyquist frequency reaches back a few samples
+    # (1e-3 of the peak in the last ten).
+    np.testing.assert_allclose(prefix[:-20], whole[: n1 - 20], atol=1e-5 * np.abs(whole).max())
+    # A sine dwell weighted at 200 Hz (FFT route) and at 1 kHz (filter route) alike: the
+    # same start-up transient, the same peak, within the filter's 0.2 % warping at 2 Hz
+    # plus the coarser grid's sampling of the crest.
+    sine_200, sine_1000 = _sine(1.0, 1.98, 10.0, fs), _sine(1.0, 1.98, 10.0)
+    peak_200 = metrics.peak(metrics.weight_signal(sine_200, fs, "Wk"))
+    peak_1000 = metrics.peak(metrics.weight_signal(sine_1000, FS, "Wk"))
+    assert peak_200 == pytest.approx(peak_1000, rel=2e-3)
+
+
+def test_weighting_padding_outlasts_every_impulse_response():
+    # SETTLING_CYCLES periods of the lowest filter frequency: the slowest analogue pole of
+    # every weighting decays by at least e^-27.6 = 1e-12 over them (the docstring's claim).
+    for name in metrics.WEIGHTINGS:
+        poles = np.concatenate([np.roots(a) for _, a, _ in metrics._analog_sections(name)])
+        lowest = min(w for _, _, w in metrics._analog_sections(name)) / (2 * math.pi)
+        assert min(-poles.real) * metrics.SETTLING_CYCLES / lowest > math.log(1e12), name
 
 
 def test_weighted_rms_of_sinusoid_filter_route():
@@ -101,12 +154,14 @@ def test_weighted_rms_of_sinusoid_filter_route():
 def test_vdv_of_sinusoid_closed_form():
     # VDV^4 = int_0^T (A_w sin wt)^4 dt. With sin^4 = 3/8 - cos(2wt)/2 + cos(4wt)/8 the cosine
     # terms integrate to zero over whole periods, so VDV = (3 T / 8)^(1/4) A_w. The rectangle
-    # rule on whole periods sums the cosines to zero too, so the FFT route is exact.
-    amplitude, frequency, duration = 1.3, 4.0, 10.0
-    x = _sine(amplitude, frequency, duration)
+    # rule on whole periods sums the cosines to zero too.
+    # The FFT route's steady part over [30 s, 60 s] (after the start-up transient), as for
+    # a_w: only rounding remains.
+    amplitude, frequency = 1.3, 4.0
+    x = _sine(amplitude, frequency, 60.0)
     a_weighted = amplitude * abs(metrics.frequency_weighting("Wk", frequency))
-    expected = (3.0 * duration / 8.0) ** 0.25 * a_weighted
-    assert metrics.vdv(x, FS, "Wk", method="fft") == pytest.approx(expected, rel=1e-10)
+    steady = _steady_part(lambda a: metrics.vdv(a, FS, "Wk", method="fft"), x, 4, 30)
+    assert steady == pytest.approx((3.0 * 30.0 / 8.0) ** 0.25 * a_weighted, rel=1e-9)
 
     # Filter route, as for a_w: VDV^4 adds over time, so the steady part over [T1, T2] is
     # (3 (T2 - T1) / 8) A_w^4; tolerance from the filter's < 5e-4 magnitude error at 4 Hz
@@ -118,30 +173,23 @@ def test_vdv_of_sinusoid_closed_form():
     assert steady == pytest.approx(a_weighted, rel=1e-3)
 
 
-def test_vdv_ratio_to_aw_for_sinusoid():
-    # VDV / (a_w T^(1/4)) = (3/8)^(1/4) sqrt2 = 1.1067 for any sinusoid (ISO 2631-1 6.3
-    # compares such ratios with 1.75 to decide whether the basic method suffices).
-    x = _sine(1.0, 6.0, 5.0)
-    ratio = metrics.vdv(x, FS, method="fft") / (
-        metrics.weighted_rms(x, FS, method="fft") * 5.0**0.25
-    )
-    assert ratio == pytest.approx((3 / 8) ** 0.25 * math.sqrt(2), rel=1e-10)
-
-
 @pytest.mark.parametrize("frequency", [1.25, 2.0, 0.75])
 def test_mtvv_of_sinusoid_closed_form(frequency):
     # Linear running mean square of (A_w sin wt)^2 over [t0 - tau, t0]:
     #   A_w^2 [1/2 - (sin 2w t0 - sin 2w(t0 - tau)) / (4 w tau)],
     # whose maximum over t0 is A_w^2 [1/2 + |sin w tau| / (2 w tau)]. At 2 Hz (whole periods
     # in 1 s) MTVV = a_w; at 1.25 Hz and 0.75 Hz it is 6 % and 9 % higher.
+    # MTVV is this maximum of the weighted signal's running RMS; a sine switched on at t = 0
+    # adds the band-limiting transient (+4 % at 2 Hz), so the averaging is checked on the
+    # weighted sine itself, and MTVV on one that starts in steady state.
     amplitude, tau = 1.0, 1.0
-    x = _sine(amplitude, frequency, 8.0)
     a_weighted = amplitude * abs(metrics.frequency_weighting("Wk", frequency))
     wt = 2 * math.pi * frequency * tau
     expected = a_weighted * math.sqrt(0.5 + abs(math.sin(wt)) / (2 * wt))
     # Sampling: the discrete mean differs by (w/fs)^2/6 ~ 1e-5 and the sampled t0 grid misses
     # the maximum by < 1e-4 of the ripple; 2e-4 covers both.
-    assert metrics.mtvv(x, FS, "Wk", window=tau, method="fft") == pytest.approx(expected, rel=2e-4)
+    running = metrics.running_rms(_sine(a_weighted, frequency, 8.0), FS, tau)
+    assert running.max() == pytest.approx(expected, rel=2e-4)
 
 
 def test_mtvv_exponential_averaging_of_sinusoid():
@@ -150,9 +198,9 @@ def test_mtvv_exponential_averaging_of_sinusoid():
     # + (2 w tau)^2)], so MTVV = a_w sqrt(1 + 1/sqrt(1 + (2 w tau)^2)) (0.4 % above a_w at
     # 10 Hz, tau = 1 s). After 20 tau the start-up transient is e^-20.
     frequency, tau = 10.0, 1.0
-    x = _sine(1.0, frequency, 20.0)
-    a_w = metrics.weighted_rms(x, FS, "Wk", method="fft")
-    value = metrics.mtvv(x, FS, "Wk", window=tau, averaging="exponential", method="fft")
+    a_w = abs(metrics.frequency_weighting("Wk", frequency)) / math.sqrt(2)
+    weighted = _sine(a_w * math.sqrt(2), frequency, 20.0)
+    value = metrics.running_rms(weighted, FS, tau, averaging="exponential").max()
     expected = a_w * math.sqrt(1 + 1 / math.sqrt(1 + (4 * math.pi * frequency * tau) ** 2))
     # The discrete recursion's gain at 2w differs from the continuous one by O(w/fs) of the
     # 0.8 % ripple, and the sampled maximum misses the crest by < 1e-5.
@@ -352,6 +400,19 @@ def test_ride_summary_batched_and_without_seat():
     assert no_seat["comfort"] is None
 
 
+@pytest.mark.parametrize("fs", [FS, 200.0])
+def test_ride_summary_of_a_vibration_free_seat_has_no_crest_factor(fs):
+    # A constant seat signal (gravity left in) weights to rounding (a_w 1e-11 at 1 kHz,
+    # 1e-16 at 200 Hz), whose peak/RMS was 1.8 and 14 (over ISO 2631-1's limit of 9 for the
+    # basic method); a zero signal gave NaN, which strict JSON refuses. Both are null now,
+    # and a seat that vibrates a little on top of gravity keeps its crest factor.
+    batch = np.stack([np.full(5000, 9.81), np.zeros(5000), 9.81 + _sine(1e-3, 4.0, 5000 / fs, fs)])
+    comfort = metrics.ride_summary({"seat_acc": batch}, fs)["comfort"]
+    assert comfort["seat_crest_factor"][:2] == [None, None]
+    assert 1.4 < comfort["seat_crest_factor"][2] < 2.0  # a sine with its start-up transient
+    json.dumps(comfort, allow_nan=False)
+
+
 # ------------------------------------------------------------------ random signals, two routes
 
 
@@ -420,11 +481,11 @@ def test_auto_method_takes_the_fft_route_at_low_sample_rates():
     with pytest.raises(InputError, match="method"):
         metrics.resolve_method("Wk", 1000.0, "iir")
     fs = 200.0
-    t = np.arange(20 * int(fs)) / fs
     for frequency in (1.0, 5.0, 31.5):
-        sine = np.sin(2 * np.pi * frequency * t)  # whole periods: the FFT route is exact
+        sine = _sine(1.0, frequency, 60.0, fs)  # steady part: the exact weighting
         expected = abs(metrics.frequency_weighting("Wk", frequency)) / math.sqrt(2)
-        assert metrics.weighted_rms(sine, fs) == pytest.approx(expected, rel=1e-12)
+        steady = _steady_part(lambda a: metrics.weighted_rms(a, fs), sine, 2, 30, fs)
+        assert steady == pytest.approx(expected, rel=1e-9)
     with pytest.raises(InputError, match="method='fft'"):
         metrics.weighted_rms(sine, fs, method="filter")
     summary = metrics.ride_summary({"seat_acc": sine}, fs)

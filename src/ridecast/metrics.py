@@ -26,8 +26,9 @@ is the bilinear frequency warping of the roll-off above the transition); it fall
 (0.35 % at 2 kHz). Nearer the Nyquist frequency the warping grows (at 256 Hz, -25 % at
 80 Hz), so below :data:`FILTER_RATE_FACTOR` times the weighting's highest filter frequency
 (500 Hz for Wk, Wd, We, Wc) the metric functions' default ``method="auto"`` applies the
-analogue weighting exactly in the frequency domain instead (``method="fft"``, treating the
-record as periodic); a 200 Hz rig record is weighted that way.
+analogue weighting exactly in the frequency domain instead (``method="fft"``, a causal
+convolution through zero padding, so both routes weight a record the same way but for the
+warping); a 200 Hz rig record is weighted that way.
 
 References
 ----------
@@ -59,6 +60,7 @@ __all__ = [
     "COMFORT_SEAT_MULTIPLIERS",
     "FILTER_RATE_FACTOR",
     "HEALTH_SEAT_MULTIPLIERS",
+    "SETTLING_CYCLES",
     "WEIGHTINGS",
     "WeightingMethod",
     "WeightingParameters",
@@ -231,7 +233,20 @@ def _highest_filter_frequency(name: str) -> float:
     return max(w for _, _, w in _analog_sections(name)) / (2 * math.pi)
 
 
+#: The FFT route pads each record with this many periods of the weighting's lowest filter
+#: frequency (f1: 25 s for Wk at 0.4 Hz), over which its impulse response decays to below
+#: 1e-12 of its peak (slowest pole: decay rate 2 pi f1 / (2 Q1), Q1 = 1/sqrt2).
+SETTLING_CYCLES = 10.0
+
+
+def _lowest_filter_frequency(name: str) -> float:
+    """The lowest characteristic frequency of the weighting's sections [Hz]."""
+    return min(w for _, _, w in _analog_sections(name)) / (2 * math.pi)
+
+
 def _check_fs(fs: float) -> float:
+    if isinstance(fs, bool):
+        raise InputError(f"fs: sampling frequency must be a number [Hz], got {fs!r}")
     try:
         fs = float(fs)
     except (TypeError, ValueError):
@@ -353,8 +368,10 @@ def weight_signal(
         steady state of the record's mean: an offset (gravity left in an accelerometer's
         signal) is removed by the band-limiting high-pass without a start-up transient; an
         acceleration record of zero mean starts from rest.
-        ``"fft"``: multiply the spectrum by the exact analogue weighting; treats the record as
-        one period of a periodic signal (exact for periodic records, circular otherwise).
+        ``"fft"``: the exact analogue weighting applied in the frequency domain to the record
+        zero-padded by :data:`SETTLING_CYCLES` periods of the weighting's lowest filter
+        frequency, which makes it a causal convolution started, like the filter, at rest in
+        the record's mean (the two routes then differ only by the filter's bilinear warping).
         ``"auto"`` (default): the filter if ``fs`` is at least :data:`FILTER_RATE_FACTOR`
         times the weighting's highest filter frequency (500 Hz for Wk), else the FFT.
 
@@ -368,6 +385,13 @@ def weight_signal(
     x = _as_signal(acc, "acc")
     fs = _check_fs(fs)
     method = resolve_method(weighting, fs, method)
+    lowest = _lowest_filter_frequency(weighting)
+    if fs / 2 <= lowest:
+        raise InputError(
+            f"fs: a sampling frequency of {fs:g} Hz holds nothing above {fs / 2:g} Hz, below "
+            f"weighting {weighting}'s band (from {lowest:.3g} Hz); fs is in Hz (1/dt), not the "
+            "time step"
+        )
     if method == "filter":
         sections = weighting_filter(weighting, fs)
         # (n_sections, ..., 2): the steady state for a constant input, times the mean.
@@ -376,10 +400,17 @@ def weight_signal(
         start = start * np.mean(x, axis=-1, keepdims=True)
         return signal.sosfilt(sections, x, axis=-1, zi=start)[0]
     if method == "fft":
+        import scipy.fft
+
         n = x.shape[-1]
-        spectrum = np.fft.rfft(x, axis=-1)
-        spectrum *= frequency_weighting(weighting, np.fft.rfftfreq(n, d=1.0 / fs))
-        return np.fft.irfft(spectrum, n=n, axis=-1)
+        # Zero padding long enough for the weighting's impulse response to die out makes the
+        # spectral product a linear (causal) convolution, not a circular one: without it the
+        # step from the record's end back to its start is weighted as if it were signal.
+        padded = n + math.ceil(SETTLING_CYCLES * fs / _lowest_filter_frequency(weighting))
+        n_fft = scipy.fft.next_fast_len(padded, real=True)
+        spectrum = scipy.fft.rfft(x - np.mean(x, axis=-1, keepdims=True), n=n_fft, axis=-1)
+        spectrum *= frequency_weighting(weighting, scipy.fft.rfftfreq(n_fft, d=1.0 / fs))
+        return scipy.fft.irfft(spectrum, n=n_fft, axis=-1)[..., :n]
     raise InputError(f"method: must be 'auto', 'filter' or 'fft', got {method!r}")
 
 
@@ -821,6 +852,18 @@ def _plain(value: NDArray[np.float64]) -> float | list:
     return np.asarray(value, dtype=float).tolist()
 
 
+def _plain_or_none(value: NDArray[np.float64]) -> float | list | None:
+    """As :func:`_plain`, with None (JSON null) where the value is not finite."""
+    value = np.asarray(value, dtype=float)
+    return np.where(np.isfinite(value), value, None).tolist()
+
+
+#: A weighted RMS at most this fraction of the unweighted signal's RMS is rounding left by
+#: the weighting of a vibration-free signal (a constant seat signal: 1e-11 at 1 kHz), whose
+#: crest factor would be a ratio of rounding errors.
+VIBRATION_FREE = 1e-9
+
+
 def ride_summary(
     channels: Mapping[str, ArrayLike],
     fs: float,
@@ -852,7 +895,9 @@ def ride_summary(
         ``{"metrics": {channel: {"rms", "peak", "std"}},
         "comfort": {"weighting", "weighting_method" (:func:`resolve_method`),
         "seat_weighted_rms" [m/s^2], "seat_vdv" [m/s^1.75], "seat_mtvv" [m/s^2],
-        "seat_crest_factor" [-], "reaction"} or None without a seat channel,
+        "seat_crest_factor" [-] (None for a vibration-free seat: a_w at most
+        :data:`VIBRATION_FREE` of the seat signal's RMS), "reaction"} or None without a seat
+        channel,
         "suspension": {channel: {"travel_rms", "travel_max"}} [m] for ``*_travel``,
         "tire": {channel: {"dynamic_load_coefficient"}} [-] for ``*_tire_force`` with a
         static load}``. Values are floats, or nested lists for batched channels. The
@@ -891,7 +936,11 @@ def ride_summary(
             "seat_mtvv": _plain(np.max(running_rms(weighted, fs, 1.0), axis=-1))
             if weighted.shape[-1] >= round(fs)
             else None,
-            "seat_crest_factor": _plain(crest_factor(weighted)),
+            "seat_crest_factor": _plain_or_none(
+                np.where(
+                    a_w > VIBRATION_FREE * rms(data[seat_channel]), crest_factor(weighted), np.nan
+                )
+            ),
             "reaction": reactions.tolist(),
         }
     for name, x in data.items():
