@@ -173,21 +173,21 @@ def test_batch_equals_one_realisation_after_another(method):
 @pytest.mark.parametrize(
     "method, correlation, expected",
     [
-        ("harmonic", "isotropic", (0.0025542866176320755, 0.018179359834035715,
-                                   -0.0023742032883423796, 0.0009682179139230857)),
-        ("harmonic", "full", (0.04686887236042605, 0.015637168806165603,
-                              -0.0009237070889466558, 0.0008511364936132659)),
-        ("harmonic", "independent", (0.0025542866176320755, -0.01207483415964206,
-                                     -0.0023742032883423796, 0.0002458637929607419)),
-        ("filter", "independent", (-0.019782656698700333, 0.018666930448062617,
-                                   -0.005456600997934687, 0.003282057958766069)),
+        ("harmonic", "isotropic", (0.04686887236042605, 0.016753366085748882,
+                                   -0.0051299519802997726, -0.002530971913223175)),
+        ("harmonic", "full", (0.012431438509591369, 0.0049922706877113966,
+                              -0.0051299519802997726, -0.0025571053379633015)),
+        ("harmonic", "independent", (0.04686887236042605, -0.005720433373246291,
+                                     -0.0051299519802997726, -5.941432119835748e-06)),
+        ("filter", "independent", (-0.0014347037179731651, 0.01717965355190896,
+                                   0.0002589736409844924, -0.004983408493707985)),
     ],
 )  # fmt: skip
 def test_same_seed_gives_the_same_road_as_before(method, correlation, expected):
-    # Reproducibility across versions: heights recorded with ridecast at commit 58a3de2 for
-    # seed 11 (any change of the random-number order, e.g. lateral before vertical or right
-    # before left, changes them completely); 1e-12 relative allows for other platforms' FFT
-    # and libm rounding.
+    # Reproducibility across versions: heights recorded for seed 11 since the lateral tracks
+    # draw from their own spawned streams (2026-12-16; any change of the random-number order,
+    # e.g. right before left, changes them completely); 1e-12 relative allows for other
+    # platforms' FFT and libm rounding.
     road = iso8608_profiles(
         "C", 20.0, DX, realizations=3, seed=11, lateral_class="A", correlation=correlation,
         method=method,
@@ -199,6 +199,19 @@ def test_same_seed_gives_the_same_road_as_before(method, correlation, expected):
         road.right_lateral[2, 300],
     )
     np.testing.assert_allclose(got, expected, rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("method", ["harmonic", "filter"])
+def test_lateral_tracks_leave_the_vertical_tracks_of_the_seed(method):
+    # full8 and full14 runs with the same seed ride the same vertical roads: the lateral
+    # tracks draw from their own streams. (They were drawn interleaved with the vertical
+    # ones, so --lateral-road changed realisations 1.. by up to 0.06 m.)
+    plain = iso8608_profiles("C", 20.0, DX, realizations=40, seed=5, method=method)
+    with_lateral = iso8608_profiles(
+        "C", 20.0, DX, realizations=40, seed=5, method=method, lateral_class="A"
+    )
+    np.testing.assert_array_equal(plain.left, with_lateral.left)
+    np.testing.assert_array_equal(plain.right, with_lateral.right)
 
 
 def test_lateral_tracks():

@@ -49,8 +49,9 @@ so that G_rr = G_ll = G_d and the cross-spectrum is gamma G_d, gamma from
 (gamma = 1), ``"independent"`` gamma = 0.
 
 Lateral tracks (the 14-DOF model's lateral input, Wu 2020 Section 3: "A-grade" lateral
-roughness) are generated the same way with their own class and independent phases; vertical
-and lateral tracks are mutually independent.
+roughness) are generated the same way with their own class and independent phases, drawn
+from a stream spawned off the seed's (so a road with lateral tracks has the vertical tracks
+of the same seed's road without them); vertical and lateral tracks are mutually independent.
 
 Default spatial band 0.011-2.83 cycles/m (wavelengths 91 m to 0.35 m): the eight octave bands
 of ISO 8608:2016 (centre frequencies 1/64 ... 2 cycles/m, band edges centre / sqrt(2) and
@@ -104,6 +105,13 @@ METHODS = ("harmonic", "filter")
 
 Correlation = Literal["isotropic", "full", "independent"]
 Method = Literal["harmonic", "filter"]
+
+
+def _level_generators(rng: np.random.Generator, n_levels: int) -> list[np.random.Generator]:
+    """One realisation's generators, one per level: the vertical tracks draw from ``rng``,
+    a lateral level from a stream spawned off it (one spawn per realisation, in order), so
+    adding lateral tracks leaves every vertical track as it is without them."""
+    return [rng] + [rng.spawn(1)[0] for _ in range(n_levels - 1)]
 
 
 def random_generator(seed: int | np.random.Generator | None) -> np.random.Generator:
@@ -505,16 +513,20 @@ def iso8608_profiles(
                 for _ in (0, 1)
             ]
             for r in range(r1 - r0):  # random numbers in realisation order
+                generators = _level_generators(rng, len(levels))
                 for j, setup in enumerate(setups):
-                    left, right = _harmonic_coefficients(rng, setup, correlation)
+                    left, right = _harmonic_coefficients(generators[j], setup, correlation)
                     coefficients[2 * j][r], coefficients[2 * j + 1][r] = left, right
             for t, values in enumerate(coefficients):
                 n_fft, bins = setups[t // 2][:2]
                 tracks[t, r0:r1] = _synthesise(values, bins, n_fft, n_points)
     else:
         for r in range(realizations):
+            generators = _level_generators(rng, len(levels))
             for j, (height, w) in enumerate(levels):
-                pair = _filter_pair(rng, 1, n_points, dx, band, height, w, correlation, track_width)
+                pair = _filter_pair(
+                    generators[j], 1, n_points, dx, band, height, w, correlation, track_width
+                )
                 tracks[2 * j, r], tracks[2 * j + 1, r] = pair[0][0], pair[1][0]
     distance = np.arange(n_points) * dx
     name = road_class.upper() if isinstance(road_class, str) else "custom"
