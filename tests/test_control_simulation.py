@@ -91,6 +91,27 @@ def test_unconstrained_stepper_equals_linear_route_and_huge_f_max_changes_nothin
             assert _max_relative(run.values[i], linear.values[i]) < 1e-5, channel
 
 
+def test_stepper_and_linear_route_agree_with_tyre_damping(road_c):
+    """Both routes take the road velocity between samples as the displacement's slope: with
+    tyre damping (where the velocity drives the car) they agree as without it, and the linear
+    route's passive law is ridecast.simulate's passive car."""
+    from conftest import replace_corners
+
+    vehicle, inputs = road_c
+    vehicle = replace_corners(vehicle, tire_damping=300.0)
+    law = Skyhook(c_sky=2500.0)
+    linear = run_controlled("full8", vehicle, inputs, law)
+    stepper = run_controlled("full8", vehicle, inputs, law, method="stepper")
+    for channel in ("seat_acc", "front_left_tire_force", "rear_right_travel"):
+        i = linear.channels.index(channel)
+        # As in the test above: RK4 at |lambda| h <= 0.5 within 1e-5 of the channel's peak.
+        assert _max_relative(stepper.values[i], linear.values[i]) < 1e-5, channel
+    passive = simulate_controlled("full8", vehicle, inputs, Passive())
+    reference = simulate(build(vehicle, "full8"), inputs)
+    # The same exact discretisation: equal to rounding.
+    assert _max_relative(passive["heave_acc"], reference["heave_acc"]) < 1e-10
+
+
 def _bump_inputs(dt=0.002, duration=0.5):
     """A 5 cm cosine bump (0.2 s long) under the front left wheel only: rig-style input."""
     t = np.arange(0.0, duration + 1e-12, dt)

@@ -149,6 +149,51 @@ def test_piecewise_linear_input_is_exact():
     assert np.allclose(y[0], t - 1 + np.exp(-t), rtol=0, atol=1e-13)
 
 
+def test_tyre_damping_on_a_piecewise_linear_road_is_exact(wu2020):
+    # With v dt equal to the profile spacing (and the wheelbase a multiple of it) every wheel
+    # input is linear between the samples and its velocity constant over each step. The
+    # exact response then follows by the matrix exponential of [x; z; s] with z' = s,
+    # s' = 0 over each step (s the step's slope): a route independent of discretize's
+    # Gamma_1 / Gamma_2 formulas. The road velocity held linearly between its samples (as
+    # it was) led by half a step: heave_acc 0.54 % off at c_t = 300 N s/m, falling only as dt.
+    from ridecast.road import iso8608_profiles, wheel_inputs
+
+    vehicle = replace_corners(wu2020, tire_damping=300.0)
+    model = models.build(vehicle, "full8")
+    speed, dt, duration = 20.0, 1e-3, 1.0
+    assert vehicle.wheelbase / (speed * dt) == pytest.approx(round(vehicle.wheelbase / 0.02))
+    profile = iso8608_profiles("C", 30.0, speed * dt, seed=3, realizations=1)
+    inputs = wheel_inputs(profile, vehicle, speed, duration, dt)
+    response = simulate(model, inputs)
+    vertical, velocity = inputs.vertical[0], inputs.vertical_velocity[0]
+    slope = np.diff(vertical, axis=-1) / dt
+    # wheel_inputs' velocity is the right-hand slope, so the reference's pair is the same
+    # road (rounding of the interpolation only).
+    np.testing.assert_allclose(velocity[:, :-1], slope, rtol=0, atol=1e-9 * np.abs(slope).max())
+    ss = model.state_space()
+    n, m = ss.A.shape[0], 4
+    weights = np.asarray(model.wheel_input_weights)
+    augmented = np.zeros((n + 2 * m, n + 2 * m))
+    augmented[:n, :n] = ss.A
+    augmented[:n, n : n + m] = ss.B[:, :m] @ weights
+    augmented[:n, n + m :] = ss.B[:, m:] @ weights
+    augmented[n : n + m, n + m :] = np.eye(m)
+    step = scipy.linalg.expm(augmented * dt)
+    x = static_state(model, weights @ vertical[:, 0])
+    states = [x]
+    for k in range(vertical.shape[1] - 1):
+        x = (step @ np.concatenate([x, vertical[:, k], slope[:, k]]))[:n]
+        states.append(x)
+    states = np.array(states).T
+    reference = ss.C @ states + ss.D @ np.vstack([weights @ vertical, weights @ velocity])
+    for channel in ("heave_acc", "seat_acc", "front_left_tire_force", "rear_right_travel"):
+        expected = reference[ss.outputs.index(channel)]
+        # Both routes exact: rounding of 1000 steps of an 8-DOF recursion (observed ~1e-13).
+        np.testing.assert_allclose(
+            response[channel][0], expected, rtol=0, atol=1e-10 * np.abs(expected).max()
+        )
+
+
 def _undamped(vehicle):
     vehicle = replace_corners(
         vehicle, damping=0.0, tire_damping=0.0, suspension_lateral_damping=0.0

@@ -636,15 +636,19 @@ def _lsim(
     time: NDArray[np.float64],
     inputs: NDArray[np.float64],
     x0: NDArray[np.float64] | None = None,
+    n_road: int = 0,
 ) -> NDArray[np.float64]:
     """Outputs (n_outputs, n_t) of ``x' = A x + B u, y = C x + D u`` from ``x0`` (default
     rest), inputs linear between samples (first-order hold, exactly discretised:
-    :func:`ridecast.simulate.lsim_foh`). ``time`` must be uniform."""
-    from ridecast.simulate import lsim_foh
+    :func:`ridecast.simulate.lsim_foh`), the first ``n_road`` inputs road displacements
+    followed by their velocities (:func:`ridecast.simulate.road_rates`). ``time`` must be
+    uniform."""
+    from ridecast.simulate import lsim_foh, road_rates
 
     dt = float(time[1] - time[0])
     ss = state_space
-    outputs = lsim_foh(ss.A, ss.B, ss.C, ss.D, np.asarray(inputs, dtype=float), dt, x0)
+    u = np.asarray(inputs, dtype=float)
+    outputs = lsim_foh(ss.A, ss.B, ss.C, ss.D, u, dt, x0, rates=road_rates(n_road))
     return np.asarray(outputs, dtype=float).reshape(len(ss.outputs), time.size)
 
 
@@ -703,7 +707,7 @@ def simulate_model(
     else:
         ss = model.state_space()
         inputs = np.vstack([u, du])
-    return dict(zip(ss.outputs, _lsim(ss, time, inputs, x0), strict=True))
+    return dict(zip(ss.outputs, _lsim(ss, time, inputs, x0, n_road=u.shape[0]), strict=True))
 
 
 def block_model(parts: dict[str, Any]) -> Any:

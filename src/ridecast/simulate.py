@@ -25,7 +25,12 @@ For a smooth input the only error is that of its linear interpolation, so it fal
 (measured order 2.0 in ``tests/test_simulate.py``; the zero-order-hold variant,
 ``hold="zoh"``, falls as dt^1). Road inputs from :func:`ridecast.road.wheel_inputs` are the
 linear interpolant of the profile, so with ``v dt`` equal to the profile spacing (or a divisor
-of it) the displacement input is reproduced exactly.
+of it) the displacement input is reproduced exactly. The road velocities (the tyre damping's
+input) are taken between samples as the slope of the held displacement (``rates`` of
+:func:`discretize`), which keeps the pair consistent: exact for such a road, where holding
+the velocity samples linearly as well (``scipy.signal.lsim`` on the same matrices) leads the
+velocity by half a step, a first-order error (full8 with c_t = 300 N s/m: 0.54 % of heave_acc
+at dt = 1 ms).
 
 Batching
 --------
@@ -104,7 +109,13 @@ class Discretization:
     hold: str
 
 
-def discretize(A: ArrayLike, B: ArrayLike, dt: float, hold: str = "foh") -> Discretization:
+def discretize(
+    A: ArrayLike,
+    B: ArrayLike,
+    dt: float,
+    hold: str = "foh",
+    rates: Sequence[tuple[int, int]] = (),
+) -> Discretization:
     """Exact discretisation of ``x' = A x + B u`` for an input held between samples.
 
     Parameters
@@ -118,13 +129,22 @@ def discretize(A: ArrayLike, B: ArrayLike, dt: float, hold: str = "foh") -> Disc
     hold : {"foh", "zoh"}
         ``"foh"``: the input is linear between samples (first-order hold, triangle hold);
         ``"zoh"``: constant over each step at its value at the step's start.
+    rates : sequence of (rate, value) input indices, optional
+        Input ``rate`` is the time derivative of input ``value`` (a road velocity and its
+        road height). Under the first-order hold it is taken between samples as the slope of
+        ``value``'s hold, (u_value[k+1] - u_value[k]) / h, which keeps the pair consistent:
+        the response is exact for a piecewise-linear ``value`` whatever the ``rate``
+        samples (held linearly themselves, a velocity that is constant over each step, as a
+        piecewise-linear road's is, would lead by half a step: a first-order error). The
+        ``rate`` samples then reach only the outputs' direct term (D). Ignored for ZOH.
 
     Returns
     -------
     Discretization
         Phi = e^{A h}; FOH: Gamma_1 = int_0^h e^{A s} ds B, Gamma_2 = (1/h) int_0^h e^{A s}
         (h - s) ds B, ``input_now`` = Gamma_1 - Gamma_2, ``input_next`` = Gamma_2, all from one
-        matrix exponential of the augmented matrix (module docstring).
+        matrix exponential of the augmented matrix (module docstring); a ``rate`` column's
+        Gamma_1 / h moves to its ``value`` column (minus now, plus next).
     """
     a = np.asarray(A, dtype=float)
     b = np.asarray(B, dtype=float)
@@ -150,7 +170,15 @@ def discretize(A: ArrayLike, B: ArrayLike, dt: float, hold: str = "foh") -> Disc
     phi = exponential[:n, :n]
     gamma_1 = exponential[:n, n : n + p]
     gamma_2 = exponential[:n, n + p :]
-    return Discretization(phi, gamma_1 - gamma_2, gamma_2, dt, hold)
+    now, following = gamma_1 - gamma_2, gamma_2.copy()
+    for rate, value in rates:
+        if not (0 <= rate < p and 0 <= value < p and rate != value):
+            raise InputError(f"rates: ({rate}, {value}) must be two different inputs of {p}")
+        now[:, value] -= gamma_1[:, rate] / dt
+        following[:, value] += gamma_1[:, rate] / dt
+        now[:, rate] = 0.0
+        following[:, rate] = 0.0
+    return Discretization(phi, now, following, dt, hold)
 
 
 def _check_dt(dt: float) -> float:
@@ -427,6 +455,7 @@ def lsim_foh(
     x0: ArrayLike | None = None,
     *,
     hold: str = "foh",
+    rates: Sequence[tuple[int, int]] = (),
     return_states: bool = False,
     threads: int | None = None,
 ) -> NDArray[np.float64] | tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -447,6 +476,8 @@ def lsim_foh(
     hold : {"foh", "zoh"}
         Input between samples: linear (default; exact for piecewise-linear inputs, error
         O(dt^2) for smooth ones) or constant (error O(dt)).
+    rates : sequence of (rate, value) input indices, optional
+        Inputs that are the time derivatives of others (see :func:`discretize`).
     return_states : bool
         Also return the states.
     threads : int, optional
@@ -492,7 +523,7 @@ def lsim_foh(
         raise InputError("u: every input sample must be finite")
     batch_shape = u.shape[:-2]
     flat = u.reshape(-1, p, u.shape[-1])
-    disc = discretize(a, b, dt, hold)
+    disc = discretize(a, b, dt, hold, rates)
     x_start = None
     if x0 is not None:
         x_start = np.asarray(x0, dtype=float)
@@ -744,6 +775,12 @@ def _input_map(model: Any, has_lateral: bool) -> tuple[NDArray, list[str]]:
     return mapping, names
 
 
+def road_rates(n_displacements: int) -> list[tuple[int, int]]:
+    """The (rate, value) pairs (:func:`discretize`) of inputs laid out as ``n`` road
+    displacements followed by their ``n`` velocities."""
+    return [(n_displacements + i, i) for i in range(n_displacements)]
+
+
 def static_state(model: Any, road_displacement: ArrayLike) -> NDArray[np.float64]:
     """State [q, q'] at rest in static equilibrium on the given road heights: q = K^-1 K_u u,
     q' = 0 (coordinates from the static equilibrium on a flat road, so gravity drops out).
@@ -892,7 +929,7 @@ def simulate(
                 f"({n_realizations}, {n_states}) (states {', '.join(ss.states)})"
             )
         x_start = np.broadcast_to(x_start, (n_realizations, n_states))
-    disc = discretize(ss.A, b, dt, hold)
+    disc = discretize(ss.A, b, dt, hold, road_rates(b.shape[1] // 2))
     try:
         values = _simulate_batch(disc, c_all, d_all, inputs, x_start, threads, progress)
     except NonFiniteResponse:

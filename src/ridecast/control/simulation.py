@@ -266,12 +266,13 @@ def run_controlled(
 def _linear_route(
     the_plant: Plant, laws: Feedback, road: np.ndarray, dt: float, x0: np.ndarray
 ) -> np.ndarray:
-    from ridecast.simulate import lsim_foh
+    from ridecast.simulate import lsim_foh, road_rates
 
     gain, road_gain = laws.linear_gains()
     ss = _closed_state_space(the_plant, gain, road_gain)
     p = the_plant.n_actuators
-    y = lsim_foh(ss.A, ss.B, ss.C, ss.D, road.transpose(1, 0, 2), dt, x0.T)
+    rates = road_rates(road.shape[0] // 2)
+    y = lsim_foh(ss.A, ss.B, ss.C, ss.D, road.transpose(1, 0, 2), dt, x0.T, rates=rates)
     y = np.asarray(y).transpose(1, 0, 2)  # (n_out, n_batch, n_time)
     forces, rates = y[-2 * p : -p], y[-p:]
     return np.concatenate([y[: -2 * p], forces, forces * rates], axis=0)

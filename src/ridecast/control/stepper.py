@@ -4,11 +4,13 @@ The plant is linear, x' = A x + B_road u(t) + B_f F, and the forces F come from 
 :class:`ridecast.control.feedback.Feedback` (saturation, dead band, switching laws, actuator
 lag states z' = (target - z) / tau). The closed loop is integrated with the classical
 fourth-order Runge-Kutta method (RK4) on the continuous-time law -- the force is evaluated at
-every stage, not held -- with the road input interpolated linearly between its samples (first
-order hold, as the exact linear route assumes). Each sample interval dt is divided into
-``substeps`` equal steps, by default enough that |lambda| h <= 0.5 for the fastest eigenvalue
-of the plant closed by the largest gains the laws can apply (c_max for semi-active dampers)
-and for 1 / tau, and h <= 0.25 ms when a force can jump (on/off law, dead band).
+every stage, not held -- with the road displacement interpolated linearly between its samples
+(first order hold, as the exact linear route assumes) and the road velocity, between samples,
+the slope of that interpolant (``rates`` of :func:`ridecast.simulate.discretize`). Each
+sample interval dt is divided into ``substeps`` equal steps, by default enough that
+|lambda| h <= 0.5 for the fastest eigenvalue of the plant closed by the largest gains the
+laws can apply (c_max for semi-active dampers) and for 1 / tau, and h <= 0.25 ms when a
+force can jump (on/off law, dead band).
 
 Accuracy: fourth order in h where the law is smooth; saturation, dead band and on/off
 switching have kinks or jumps, where the local error drops to first or second order.
@@ -143,13 +145,19 @@ def integrate(
     device = np.empty((plant.n_actuators, x.shape[1], n_time))
     states[:, :, 0] = x
     device[:, :, 0] = feedback.device(feedback.target(x, road[:, :, 0]), z)
+    n_road = road.shape[0] // 2
     for k in range(n_time - 1):
         u0, u1 = road[:, :, k], road[:, :, k + 1]
         du = u1 - u0
+        # Between samples the road velocity is the slope of the displacement's hold (as in
+        # ridecast.simulate.discretize with rates): constant over the step.
+        du[n_road:] = 0.0
+        slope = (u1[:n_road] - u0[:n_road]) / dt
         for j in range(substeps):
             ua = u0 + (j / substeps) * du
             um = u0 + ((j + 0.5) / substeps) * du
             ub = u0 + ((j + 1) / substeps) * du
+            ua[n_road:] = um[n_road:] = ub[n_road:] = slope
             k1x, k1z = derivative(x, z, ua)
             if has_lag:
                 k2x, k2z = derivative(x + 0.5 * h * k1x, z + 0.5 * h * k1z, um)
