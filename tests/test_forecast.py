@@ -391,6 +391,15 @@ def test_bad_method_and_cli(tmp_path, paper_car_case, capsys):
     args = parser.parse_args(["forecast", str(tmp_path / "missing")])
     with pytest.raises(InputError, match="does not exist"):
         args.func(args)
+    # An --out onto one of the rig's own files is refused before anything is written (it
+    # replaced front_left.csv with forecast channels, and the rig could no longer be read).
+    before = (directory / "front_left.csv").read_bytes()
+    args = parser.parse_args(
+        ["forecast", str(directory), "--out", str(directory / "front_left.csv")]
+    )
+    with pytest.raises(InputError, match="would overwrite a file of the rig directory"):
+        args.func(args)
+    assert (directory / "front_left.csv").read_bytes() == before
 
 
 def test_active_corners_decouple_exactly_too():

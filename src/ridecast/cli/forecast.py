@@ -48,6 +48,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     import json
     import sys
+    from pathlib import Path
 
     import numpy as np
 
@@ -56,6 +57,13 @@ def run(args: argparse.Namespace) -> int:
     from ridecast.errors import InputError
     from ridecast.rig import read_rig
 
+    if args.out:
+        out, rig_directory = Path(args.out).resolve(), Path(args.directory).resolve()
+        if out.exists() and rig_directory in out.parents:
+            raise InputError(
+                f"--out {args.out}: would overwrite a file of the rig directory "
+                f"{args.directory} (its records); write the forecast elsewhere"
+            )
     vehicle = load_vehicle(args.vehicle, "forecast")
     records = read_rig(args.directory, resample=args.resample)
     controller = None
