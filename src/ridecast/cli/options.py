@@ -154,8 +154,13 @@ def check_road_options(
 
 
 #: Arrays of n_time doubles per realisation a run holds at its peak, for the memory check:
-#: 16 wheel inputs and up to 30 output channels (``simulate`` measured 42).
-ARRAYS_PER_REALIZATION = 46
+#: 16 wheel inputs, the road's 4 tracks, up to 30 output channels and the metrics' work
+#: arrays (``ridecast simulate --model full14 --lateral-road A``, 10 s at 1 kHz: peak RSS
+#: 515 MB for 100 realisations, 1337 MB for 300, so 52.6 arrays each), with 10 % margin.
+ARRAYS_PER_REALIZATION = 58
+
+#: Memory a run holds whatever its size [bytes] (the same measurement: 94 MB), with margin.
+BASE_MEMORY = 150e6
 
 
 def _available_memory() -> float | None:
@@ -173,7 +178,7 @@ def _available_memory() -> float | None:
 def _memory_problems(realizations: int, n_time: float, arrays: int) -> list[str]:
     """A run that cannot fit in memory, said before it starts (not after minutes of work)."""
     available = _available_memory()
-    needed = 8.0 * arrays * realizations * n_time
+    needed = BASE_MEMORY + 8.0 * arrays * realizations * n_time
     if available is None or needed <= available:
         return []
     return [
