@@ -144,6 +144,19 @@ def check_road_options(
             ARRAYS_PER_REALIZATION if arrays_per_realization is None else arrays_per_realization
         )
         problems += _memory_problems(realizations, args.duration / args.dt + 1, arrays)
+    if not problems:
+        from ridecast.road.generate import DEFAULT_BAND, MAX_SYNTHESIS_POINTS, MIN_BINS_BELOW_BAND
+
+        # A random road is sampled at dx = speed x dt; its band's lower limit needs a
+        # synthesis period of MIN_BINS_BELOW_BAND / (n_low dx) samples.
+        synthesis = MIN_BINS_BELOW_BAND / (DEFAULT_BAND[0] * args.speed * args.dt)
+        if args.road is not None and synthesis > MAX_SYNTHESIS_POINTS:
+            problems.append(
+                f"--speed {args.speed!r} x --dt {args.dt!r}: the road, sampled every "
+                f"{args.speed * args.dt:.3g} m, needs {synthesis:.3g} synthesis samples for "
+                f"its longest wavelength ({1 / DEFAULT_BAND[0]:.3g} m), more than "
+                f"{MAX_SYNTHESIS_POINTS:.3g}; use a larger --speed or --dt"
+            )
     if args.road_file is not None and realizations != 1:
         problems.append("--realizations: a road file is one road; use 1")
     if args.road_file is not None and args.seed is not None:
