@@ -419,7 +419,7 @@ def test_response_files_round_trip(tmp_path, wu2020):
     back = Response.from_csv(tmp_path / "r.csv")
     assert back.channels == response.channels
     assert np.array_equal(back.values[0], values[1])  # %.17g round-trips exactly
-    assert (tmp_path / "r.csv").read_text().splitlines()[0] == "time,heave_acc,pitch_acc,x_travel"
+    assert (tmp_path / "r.csv").read_text().splitlines()[1] == "time,heave_acc,pitch_acc,x_travel"
     dataset = response.to_xarray()
     assert dataset["heave_acc"].dims == ("realization", "time")
     assert dataset["pitch_acc"].attrs["units"] == "rad/s^2"
@@ -430,15 +430,34 @@ def test_response_files_round_trip(tmp_path, wu2020):
         response.to_csv(tmp_path / "x.csv", realization=2)
 
 
-def test_netcdf_keeps_dict_attributes(tmp_path):
-    # simulate() stores the static tyre loads as a dict; NetCDF holds it as JSON text.
+@pytest.mark.parametrize("name", ["r.nc", "r.csv"])
+def test_files_keep_the_attributes(tmp_path, name):
+    # simulate() stores the static tyre loads as a dict (the dynamic load coefficient needs
+    # them). A bool made NetCDF raise netCDF4's TypeError, None, lists and numpy integers were
+    # dropped, and CSV kept none of them.
     loads = {"front_left_tire_force": 3500.0, "rear_left_tire_force": 2900.0}
-    attrs = {"model": "full8", "speed": 20.0, "static_tire_loads": loads}
+    attrs = {
+        "model": "full8",
+        "speed": 20.0,
+        "static_tire_loads": loads,
+        "flag": True,
+        "nothing": None,
+        "seeds": [1, 2],
+        "count": np.int64(3),
+    }
     response = Response(np.arange(3) * 0.1, ["heave_acc"], np.zeros((1, 1, 3)), attrs)
-    response.to_netcdf(tmp_path / "r.nc")
-    again = Response.from_netcdf(tmp_path / "r.nc")
-    assert again.attrs["static_tire_loads"] == loads
-    assert again.attrs["model"] == "full8" and again.attrs["speed"] == 20.0
+    path = tmp_path / name
+    if name.endswith(".nc"):
+        pytest.importorskip("xarray")
+        response.to_netcdf(path)
+        again = Response.from_netcdf(path)
+    else:
+        response.to_csv(path)
+        again = Response.from_csv(path)
+        assert again.attrs.pop("source") == str(path)
+    assert again.attrs == {**attrs, "count": 3}
+    with pytest.raises(InputError, match=r"attrs\['bad'\]"):
+        Response(response.time, ["heave_acc"], response.values, {"bad": object()}).to_csv(path)
 
 
 @pytest.mark.parametrize("name", ["r.csv", "r.nc"])

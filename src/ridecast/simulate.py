@@ -644,8 +644,14 @@ class Response:
             name: (("realization", "time"), self.values[:, i, :], {"units": channel_unit(name)})
             for i, name in enumerate(self.channels)
         }
-        attrs = {k: _netcdf_attr(v) for k, v in self.attrs.items()}
-        attrs = {k: v for k, v in attrs.items() if v is not None}
+        # Plain numbers and text as they are (readable by any NetCDF tool), and all of them
+        # as JSON in one attribute, from which from_xarray restores them exactly.
+        attrs = {
+            k: v
+            for k, v in self.attrs.items()
+            if isinstance(v, str | int | float) and not isinstance(v, bool)
+        }
+        attrs[ATTRS_KEY] = _attrs_json(self.attrs)
         return xr.Dataset(
             data,
             coords={
@@ -665,11 +671,13 @@ class Response:
 
     @classmethod
     def from_xarray(cls, dataset) -> Response:
-        """Back from :meth:`to_xarray` (or a NetCDF file opened with xarray); dict attributes,
-        stored as JSON text, come back as dicts."""
+        """Back from :meth:`to_xarray` (or a NetCDF file opened with xarray), attributes as
+        they were (from their JSON copy; a file from elsewhere keeps its own attributes)."""
         channels = [str(name) for name in dataset.data_vars]
         values = np.stack([np.asarray(dataset[c].values) for c in channels], axis=1)
-        attrs = {k: _attr_from_netcdf(v) for k, v in dataset.attrs.items()}
+        attrs = dict(dataset.attrs)
+        if ATTRS_KEY in attrs:
+            attrs = json.loads(attrs[ATTRS_KEY])
         return cls(np.asarray(dataset["time"].values), channels, values, attrs)
 
     @classmethod
@@ -680,14 +688,19 @@ class Response:
             return cls.from_xarray(dataset.load())
 
     def to_csv(self, path: str | Path, realization: int = 0) -> None:
-        """One realisation as CSV: a ``time`` column [s] then one column per channel (SI).
+        """One realisation as CSV: a comment line (``# ridecast response ...; attrs: {JSON}``),
+        then a ``time`` column [s] and one column per channel (SI, angles in rad).
 
         Full float precision (17 significant digits), so :meth:`from_csv` reads it back
-        exactly.
+        exactly, attributes included.
         """
         self._check_realization(realization)
         table = np.column_stack([self.time, self.values[realization].T])
-        header = ",".join(["time", *self.channels])
+        comment = (
+            f"# ridecast response, realisation {realization}; SI units, angles in rad; "
+            f"attrs: {_attrs_json(self.attrs)}"
+        )
+        header = comment + "\n" + ",".join(["time", *self.channels])
         try:
             np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.17g")
         except OSError as error:
@@ -695,11 +708,22 @@ class Response:
 
     @classmethod
     def from_csv(cls, path: str | Path) -> Response:
-        """Read a file written by :meth:`to_csv` (one realisation)."""
+        """Read a file written by :meth:`to_csv` (one realisation; a file without its
+        comment line too)."""
         path = Path(path)
+        attrs: dict[str, Any] = {}
         try:
             with path.open(encoding="utf-8") as handle:
-                header = handle.readline().strip().split(",")
+                line = handle.readline()
+                if line.startswith("#"):
+                    _, found, text = line.partition("attrs: ")
+                    if found:
+                        try:
+                            attrs = json.loads(text)
+                        except ValueError:
+                            raise InputError(f"{path}, line 1: attrs are not JSON") from None
+                    line = handle.readline()
+                header = line.strip().split(",")
                 table = np.loadtxt(handle, delimiter=",", ndmin=2)
         except OSError as error:
             raise InputError(f"{path}: cannot read ({error.strerror})") from None
@@ -712,7 +736,8 @@ class Response:
             raise InputError(
                 f"{path}: {table.shape[1]} columns of numbers but {len(header)} names in line 1"
             )
-        return cls(table[:, 0], header[1:], table[:, 1:].T[None], {"source": str(path)})
+        attrs["source"] = str(path)
+        return cls(table[:, 0], header[1:], table[:, 1:].T[None], attrs)
 
 
 def _xarray() -> Any:
@@ -727,22 +752,28 @@ def _xarray() -> Any:
     return xarray
 
 
-def _netcdf_attr(value: Any) -> Any:
-    if isinstance(value, str | int | float):
-        return value
-    if isinstance(value, dict):
-        return json.dumps(value)
-    return None
+#: The NetCDF attribute holding a response's attributes as JSON.
+ATTRS_KEY = "ridecast_attrs"
 
 
-def _attr_from_netcdf(value: Any) -> Any:
-    """Inverse of :func:`_netcdf_attr`: JSON objects back to dicts, the rest unchanged."""
-    if isinstance(value, str) and value.startswith("{"):
+def _attrs_json(attrs: dict[str, Any]) -> str:
+    """A response's attributes as one line of JSON (numpy numbers and arrays as plain ones);
+    a value JSON cannot hold is an error naming its key."""
+
+    def plain(value: Any) -> Any:
+        if isinstance(value, np.generic | np.ndarray):
+            return value.tolist()
+        raise TypeError
+
+    for key, value in attrs.items():
         try:
-            return json.loads(value)
-        except ValueError:
-            return value
-    return value
+            json.dumps(value, default=plain, allow_nan=False)
+        except (TypeError, ValueError):
+            raise InputError(
+                f"attrs[{key!r}] = {value!r}: not storable in a file (numbers, text, bools, "
+                "None, lists and dicts of them)"
+            ) from None
+    return json.dumps(attrs, default=plain, allow_nan=False)
 
 
 # --------------------------------------------------------------------------------------------
