@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 
+import ridecast
 from ridecast import models, road
 from ridecast.cli import main
 from ridecast.cli import simulate as command
@@ -54,6 +55,19 @@ def test_json_metrics_match_the_library(capsys, wu2020):
         float(weighted_rms(response["seat_acc"][0], 1000.0, "Wk")), rel=1e-9
     )
     assert document["run"]["realizations"] == 1
+    # Provenance: which ridecast and which vehicle (a preset, or a file by absolute path:
+    # an edited copy of wu2020 keeps the name wu2020).
+    assert document["run"]["ridecast"] == ridecast.__version__
+    assert document["run"]["vehicle_source"] == "preset wu2020"
+
+
+def test_vehicle_file_source_is_its_absolute_path(tmp_path, monkeypatch):
+    from ridecast.vehicle import load_vehicle, preset_text
+
+    (tmp_path / "copy.toml").write_text(preset_text("wu2020"), encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    vehicle = load_vehicle("copy.toml")
+    assert vehicle.name == "wu2020" and vehicle.source == str(tmp_path / "copy.toml")
 
 
 def test_table_csv_and_netcdf_outputs(tmp_path, capsys):

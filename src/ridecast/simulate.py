@@ -978,9 +978,13 @@ def simulate(
                     "is not finite"
                 ) from None
         raise
+    from ridecast import __version__
+
     attrs = {
+        "ridecast": __version__,
         "model": getattr(model, "name", ""),
         "vehicle": getattr(getattr(model, "vehicle", None), "name", ""),
+        "vehicle_source": getattr(getattr(model, "vehicle", None), "source", ""),
         "speed": float(getattr(wheel_inputs, "speed", 0.0)),
         "hold": hold,
         "static_tire_loads": {

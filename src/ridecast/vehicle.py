@@ -514,7 +514,7 @@ def load_vehicle(name_or_path: str | Path) -> Vehicle:
             text = path.read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as error:
             raise VehicleError(f"vehicle file {text_name!r}: cannot be read: {error}") from None
-        return loads_vehicle(text, source=text_name)
+        return loads_vehicle(text, source=str(path.resolve()))
     raise VehicleError(
         f"vehicle {text_name!r}: neither a preset ({', '.join(preset_names())}) nor a file"
     )

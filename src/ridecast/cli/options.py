@@ -243,10 +243,15 @@ def warn_unused_lateral(inputs: Any, model: Any, command: str) -> None:
 def run_description(
     args: argparse.Namespace, model: Any, time: Any, dt: float, realizations: int
 ) -> dict[str, Any]:
-    """The ``run`` block of a command's JSON: vehicle, model, road, seed, speed, duration [s],
-    dt [s], realisations."""
+    """The ``run`` block of a command's JSON: ridecast's version, vehicle (name and source:
+    preset or absolute file path), model, road, seed, speed, duration [s], dt [s],
+    realisations."""
+    from ridecast import __version__
+
     return {
+        "ridecast": __version__,
         "vehicle": model.vehicle.name,
+        "vehicle_source": model.vehicle.source,
         "model": model.name,
         "road": args.road if args.road is not None else args.road_file,
         "seed": used_seed(args),
