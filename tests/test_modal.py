@@ -176,3 +176,97 @@ def test_table_output(capsys):
     out = capsys.readouterr().out
     assert "full14, 14 DOF" in out
     assert len([line for line in out.splitlines() if line.strip()[:1].isdigit()]) == 14
+
+
+def test_free_modes_of_the_body_model(wu2020):
+    """The body model (heave, roll, pitch, seat; no corners) is free in heave, roll and
+    pitch: three undamped double roots lambda = 0, which round-off split into roots of about
+    1e-9 of the largest |lambda| (once reported as five 1e-9 Hz modes, zeta NaN or -1). They
+    are three free modes, whose shapes are the rigid-body motions (the seat follows the body
+    point at x, y: z_seat = z + y roll - x pitch, to round-off: 1e-12), beside the seat mode
+    that normal_modes finds (3.212 Hz; the same eigenproblem solved two ways, 1e-9)."""
+    from ridecast.modal import normal_modes
+
+    model = models.body_model(wu2020)
+    found = modes(model)  # warnings are errors: no 0/0
+    assert len(found) == 4
+    free, seat = found[:3], found[3]
+    assert all(m.is_free and m.damping_ratio is None for m in free)
+    assert all(m.natural_frequency_hz == m.damped_frequency_hz == 0.0 for m in free)
+    assert all(m.undamped_frequency_hz == 0.0 for m in free)
+    assert [m.dominant_dof for m in free] == ["heave", "roll", "pitch"]
+    x, y = wu2020.seat.x, wu2020.seat.y
+    expected = {"heave": 1.0, "roll": y, "pitch": -x}
+    for mode in free:
+        assert mode.shape[mode.dominant_dof] == 1.0
+        assert mode.shape["seat"] == pytest.approx(expected[mode.dominant_dof], abs=1e-12)
+    assert not seat.is_free and 0 < seat.damping_ratio < 1
+    assert seat.dominant_dof == "seat"
+    undamped, _ = normal_modes(model)
+    assert list(undamped[:3]) == [0.0, 0.0, 0.0]
+    assert seat.undamped_frequency_hz == pytest.approx(undamped[3], rel=1e-9)
+    assert seat.natural_frequency_hz == pytest.approx(3.2117, abs=1e-4)
+
+
+def test_free_modes_without_any_spring(wu2020):
+    """With no spring at all, every root is free and the largest |lambda| is 0: the body of
+    a car without a seat (all six roots exactly 0) gives three free modes. A quarter car with
+    its springs removed keeps its damper: lambda = 0 three times (two free modes) and the
+    relative motion decaying at lambda = -c (1/m_s + 1/m_u), a real root (zeta = 1) whose
+    shape is z_s / z_u = -m_u / m_s (momentum conserved); 1e-9: round-off."""
+    from ridecast.vehicle import load_vehicle
+
+    found = modes(models.body_model(load_vehicle("mpe2023")))
+    assert [m.dominant_dof for m in found] == ["heave", "roll", "pitch"]
+    assert all(m.is_free for m in found)
+
+    model = models.quarter_car(wu2020, sprung_mass=341.0)
+    springless = type(model).__new__(type(model))
+    springless.__dict__.update(model.__dict__)
+    object.__setattr__(springless, "stiffness_matrix", 0.0 * model.stiffness_matrix)
+    found = modes(springless)
+    assert [m.is_free for m in found] == [True, True, False]
+    c, mu = wu2020.corners["front_left"].damping, wu2020.corners["front_left"].unsprung_mass
+    decay = found[2]
+    assert decay.natural_frequency_hz == pytest.approx(
+        c * (1 / 341.0 + 1 / mu) / (2 * np.pi), rel=1e-9
+    )
+    assert decay.damping_ratio == 1.0 and decay.damped_frequency_hz == 0.0
+    assert decay.shape["heave"] == pytest.approx(-mu / 341.0, rel=1e-9)
+
+
+def test_slow_modes_beside_very_fast_ones_are_not_free(wu2020):
+    """A free motion is found from K (K phi = 0), not from |lambda| alone: a quarter car with
+    the extremes a vehicle file accepts (a 1e-3 kg wheel on a 1e13 N/m tyre: a 1.6e7 Hz wheel
+    hop) keeps its 1.38 Hz body mode, 9e-8 of the largest |lambda|, below the 1e-6 round-off
+    guard. On the rigid tyre the body mode is the 1-DOF oscillator's: w_n = sqrt(k/m),
+    zeta = c / (2 sqrt(k m)), to the tyre's compliance k_s / k_t = 3e-9 and the round-off of
+    a root 1e-7 of the largest (measured 1.5e-9): 1e-6."""
+    extreme = replace_corners(wu2020, tire_stiffness=1e13, unsprung_mass=1e-3)
+    found = modes(models.quarter_car(extreme, sprung_mass=341.0))
+    assert not any(m.is_free for m in found) and len(found) == 2
+    k, c = wu2020.corners["front_left"].spring_stiffness, wu2020.corners["front_left"].damping
+    body = found[0]
+    assert body.dominant_dof == "heave"
+    assert body.natural_frequency_hz == pytest.approx(np.sqrt(k / 341.0) / (2 * np.pi), rel=1e-6)
+    assert body.damping_ratio == pytest.approx(c / (2 * np.sqrt(k * 341.0)), rel=1e-6)
+    assert found[1].natural_frequency_hz / body.natural_frequency_hz > 1e7
+
+
+def test_modes_cli_prints_a_free_mode(monkeypatch, capsys, wu2020):
+    """No model the CLI builds from a valid vehicle file is free; the body model stands in
+    for one. The text says 'free' for zeta, the JSON null (strict JSON: no NaN)."""
+    import ridecast.cli.modes as command
+
+    monkeypatch.setattr(command, "build_model", lambda args: models.body_model(wu2020))
+    assert main(["modes"]) == 0
+    rows = [line.split() for line in capsys.readouterr().out.splitlines()[2:]]
+    assert [row[3] for row in rows] == ["free", "free", "free", "0.269"]
+    assert main(["modes", "--json"]) == 0
+
+    def refuse(constant):
+        raise AssertionError(f"{constant} in the JSON")
+
+    document = json.loads(capsys.readouterr().out, parse_constant=refuse)
+    assert [m["damping_ratio"] for m in document["modes"][:3]] == [None, None, None]
+    assert [m["natural_frequency_hz"] for m in document["modes"][:3]] == [0.0, 0.0, 0.0]

@@ -8,6 +8,18 @@ eigenvalue is reported as its own mode with w_n = |lambda|, w_d = 0 and zeta = 1
 overdamped root; it marks the root as real and is not the motion's damping ratio) or
 zeta = -1 (a diverging root: the model is unstable).
 
+A free (rigid-body) motion, one no spring resists (K phi = 0: the body of
+``models.body_model``), has lambda = 0: twice if no damper resists it either, once if one
+does (the other root is then real: the damper's decay). Round-off splits a double root 0
+into roots of about sqrt(eps) |A| (0.7e-9 to 1.6e-9 of the largest |lambda| for the wu2020
+body model), real or complex, which the formulas above would report as 1e-9 Hz modes with
+zeta = -1 (diverging) or NaN. So the free motions are found from K (its null space), the
+count of lambda = 0 roots from them (their number, plus the number no damper resists), and
+that many roots of least |lambda| are taken as free if within ``_FREE_TOLERANCE`` (1e-6) of
+the largest |lambda| (the guard: a root beyond it is no round-off and stays a mode). They are
+reported as one free mode per free motion (as :func:`normal_modes` gives 0 Hz for each),
+with f_n = f_d = f_0 = 0 and no damping ratio (None: zeta is undefined at lambda = 0).
+
 Undamped normal modes solve K phi = w^2 M phi (:func:`normal_modes`). For one DOF, and for
 proportional damping, |lambda| is the undamped natural frequency; for a coupled, damped
 system it is not (the wu2020 front quarter car: |lambda| / 2 pi = 1.323 Hz, undamped 1.300
@@ -30,6 +42,22 @@ from ridecast.models import LinearModel
 #: Imaginary parts below this fraction of |lambda| are taken as a real eigenvalue.
 _REAL_TOLERANCE = 1e-9
 
+#: A root counted as lambda = 0 (module docstring) must have |lambda| at most this fraction
+#: of the largest |lambda|. Round-off splits the double root 0 of an undamped free motion by
+#: about sqrt(eps) = 1.5e-8 times |A| (measured: 0.7e-9 to 1.6e-9 of the largest |lambda| on
+#: the body models of wu2020 and of seeded random vehicles): 1e-6 leaves a margin of 600.
+#: Not the test by itself: in a model whose frequencies span more than 1e6 (the accepted
+#: extremes of vehicle files allow it) genuine roots lie below it.
+_FREE_TOLERANCE = 1e-6
+
+#: Singular values of K (of N^T C N) below this fraction of the largest are zero: free
+#: motions (free motions no damper resists). Round-off leaves about 1e-16 of the largest.
+_NULL_TOLERANCE = 1e-9
+
+#: Undamped eigenvalues w^2 below -1e-9 of the largest make K indefinite: statically unstable
+#: (:func:`normal_modes`); above, a negative one is round-off, 0 Hz.
+_NORMAL_TOLERANCE = 1e-9
+
 
 @dataclass(frozen=True)
 class Mode:
@@ -39,25 +67,34 @@ class Mode:
     ----------
     natural_frequency_hz : w_n / (2 pi) = |lambda| / (2 pi). [Hz]
     damped_frequency_hz : w_d / (2 pi); 0 for an overdamped (real) mode. [Hz]
-    damping_ratio : zeta = -Re(lambda) / |lambda|; for a real root 1, or -1 if it diverges. [-]
+    damping_ratio : zeta = -Re(lambda) / |lambda|; for a real root 1, or -1 if it diverges;
+        None for a free mode (lambda = 0: undefined). [-]
     undamped_frequency_hz : frequency of the undamped normal mode (K phi = w^2 M phi) this
         mode pairs with (module docstring); None for a real root left unpaired, and for a
-        statically unstable model. Nominal only under strongly non-proportional damping. [Hz]
+        statically unstable model; 0 for a free mode. Nominal only under strongly
+        non-proportional damping. [Hz]
     dominant_dof : the DOF with the largest share of the mode's kinetic energy (for a
         symmetric pair, such as the in- and anti-phase wheel hop of one axle, the two shares
         are near equal and the pick between them is arbitrary: see ``energy_share``).
     shape : DOF -> displacement (real part of the complex shape scaled to 1 at the dominant
-        DOF; m for translations, rad for rotations).
+        DOF; m for translations, rad for rotations). The free modes of a model span its
+        rigid-body motions; the basis chosen gives each a unit displacement at one DOF and
+        none at the others' (any combination is free motion too).
     energy_share : DOF -> share of the modal kinetic energy (sums to 1).
     """
 
     natural_frequency_hz: float
     damped_frequency_hz: float
-    damping_ratio: float
+    damping_ratio: float | None
     undamped_frequency_hz: float | None
     dominant_dof: str
     shape: dict[str, float]
     energy_share: dict[str, float]
+
+    @property
+    def is_free(self) -> bool:
+        """A free (rigid-body) mode: lambda = 0, no damping ratio."""
+        return self.damping_ratio is None
 
     def to_dict(self) -> dict:
         """The mode in the ``ridecast modes --json`` shape."""
@@ -72,37 +109,82 @@ class Mode:
 
 
 def modes(model: LinearModel) -> list[Mode]:
-    """Damped modes of ``model``, sorted by natural frequency |lambda| / 2 pi."""
+    """Damped modes of ``model``, sorted by natural frequency |lambda| / 2 pi; free modes
+    (module docstring) first."""
     n = model.n_dofs
     eigenvalues, eigenvectors = scipy.linalg.eig(model.state_space().A)
+    null = _free_motions(model)
+    largest = float(np.max(np.abs(eigenvalues)))
+    least = np.argsort(np.abs(eigenvalues))[: _zero_root_count(model, null)]
+    zero_roots = {int(i) for i in least if abs(eigenvalues[i]) <= _FREE_TOLERANCE * largest}
     roots = []
-    for value, vector in zip(eigenvalues, eigenvectors.T, strict=True):
+    for index, (value, vector) in enumerate(zip(eigenvalues, eigenvectors.T, strict=True)):
+        if index in zero_roots:
+            continue  # lambda = 0: reported below, one free mode per free motion
         magnitude = abs(value)
-        is_real = abs(value.imag) <= _REAL_TOLERANCE * max(magnitude, 1e-300)
+        is_real = abs(value.imag) <= _REAL_TOLERANCE * magnitude
         if not is_real and value.imag < 0:
             continue  # each complex pair once
         shape = vector[:n]
         roots.append((value, shape.real if is_real else shape, is_real))
-    paired = _pair_with_normal_modes(model, roots)
-    out = [
+    undamped, normal, free, unstable = _undamped(model, null.shape[1])
+    paired = (
+        _pair_with_normal_modes(model, roots, undamped[~free], normal[:, ~free])
+        if roots and not unstable
+        else {}
+    )
+    out = [_free_mode(model, shape) for shape in _free_basis(null).T]
+    out += [
         _mode(model, value, shape, is_real, paired.get(index))
         for index, (value, shape, is_real) in enumerate(roots)
     ]
-    out.sort(key=lambda mode: (mode.natural_frequency_hz, mode.damping_ratio))
+    out.sort(key=lambda mode: (mode.natural_frequency_hz, _ratio_or(mode.damping_ratio, -2.0)))
     return out
 
 
-def _pair_with_normal_modes(model: LinearModel, roots: list) -> dict[int, float]:
+def _free_motions(model: LinearModel) -> np.ndarray:
+    """Orthonormal basis (columns) of the free motions: the null space of K."""
+    stiffness = model.stiffness_matrix
+    if not np.any(stiffness):
+        return np.eye(model.n_dofs)
+    return scipy.linalg.null_space(stiffness, rcond=_NULL_TOLERANCE)
+
+
+def _zero_root_count(model: LinearModel, null: np.ndarray) -> int:
+    """Multiplicity of lambda = 0 in det(M s^2 + C s + K): one per free motion (columns of
+    ``null``), one more per free motion no damper resists (null space of N^T C N)."""
+    count = null.shape[1]
+    if count == 0:
+        return 0
+    reduced = null.T @ model.damping_matrix @ null
+    scale = max(float(np.linalg.norm(model.damping_matrix, 2)), 1e-300)
+    return 2 * count - int(np.linalg.matrix_rank(reduced, tol=_NULL_TOLERANCE * scale))
+
+
+def _free_basis(null: np.ndarray) -> np.ndarray:
+    """A basis of the free motions (columns of ``null``) with a unit displacement at one DOF
+    each and none at the others' DOFs, those DOFs taken in DOF order (the body's first):
+    each DOF that adds to the rank of the rows picked so far."""
+    chosen: list[int] = []
+    for row in range(null.shape[0]):
+        if len(chosen) == null.shape[1]:
+            break
+        if np.linalg.matrix_rank(null[[*chosen, row], :]) > len(chosen):
+            chosen.append(row)
+    if not chosen:
+        return null
+    return null @ np.linalg.inv(null[chosen, :])
+
+
+def _pair_with_normal_modes(
+    model: LinearModel, roots: list, undamped: np.ndarray, normal: np.ndarray
+) -> dict[int, float]:
     """{root index: undamped frequency [Hz]}: each root paired one-to-one with the undamped
-    normal mode of the largest mass-weighted MAC, oscillating roots first (a real root only
-    takes a normal mode no oscillating root pairs with). Empty for a statically unstable
-    model (no undamped normal modes)."""
+    normal mode (``undamped``, shapes ``normal``; free modes excluded) of the largest
+    mass-weighted MAC, oscillating roots first (a real root only takes a normal mode no
+    oscillating root pairs with)."""
     from scipy.optimize import linear_sum_assignment
 
-    try:
-        undamped, normal = normal_modes(model)
-    except InputError:
-        return {}
     mass = model.mass_matrix
     shapes = np.column_stack([shape for _, shape, _ in roots])
     cross = np.abs(shapes.conj().T @ mass @ normal) ** 2
@@ -112,6 +194,26 @@ def _pair_with_normal_modes(model: LinearModel, roots: list) -> dict[int, float]
     is_real = np.array([real for _, _, real in roots])
     rows, columns = linear_sum_assignment(-(assurance - 2.0 * is_real[:, None]))
     return dict(zip(rows.tolist(), undamped[columns].tolist(), strict=True))
+
+
+def _ratio_or(ratio: float | None, default: float) -> float:
+    return default if ratio is None else ratio
+
+
+def _free_mode(model: LinearModel, shape: np.ndarray) -> Mode:
+    """A free mode (lambda = 0) of real ``shape``."""
+    energy = shape * (model.mass_matrix @ shape)
+    energy_share = energy / energy.sum()
+    dominant = int(np.argmax(energy_share))
+    return Mode(
+        natural_frequency_hz=0.0,
+        damped_frequency_hz=0.0,
+        damping_ratio=None,
+        undamped_frequency_hz=0.0,
+        dominant_dof=model.dofs[dominant],
+        shape={d: float(v) for d, v in zip(model.dofs, shape / shape[dominant], strict=True)},
+        energy_share={d: float(v) for d, v in zip(model.dofs, energy_share, strict=True)},
+    )
 
 
 def _mode(
@@ -139,14 +241,33 @@ def _mode(
 def normal_modes(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
     """Undamped natural frequencies [Hz] (ascending) and mass-normalised shapes (columns).
 
-    Solves K phi = w^2 M phi with ``scipy.linalg.eigh``. Eigenvalues within round-off of 0
-    (a free mode) give 0 Hz; a clearly negative one (K not positive semi-definite: the
-    model would be statically unstable) raises :class:`~ridecast.errors.InputError`.
+    Solves K phi = w^2 M phi with ``scipy.linalg.eigh``. A free motion (K phi = 0, the null
+    space of K) gives exactly 0 Hz, as does a negative eigenvalue within round-off; a clearly
+    negative one (K not positive semi-definite: the model would be statically unstable)
+    raises :class:`~ridecast.errors.InputError`.
     """
-    eigenvalues, shapes = scipy.linalg.eigh(model.stiffness_matrix, model.mass_matrix)
-    if eigenvalues[0] < -1e-9 * max(abs(eigenvalues[-1]), 1e-300):
+    undamped, shapes, _, unstable = _undamped(model, _free_motions(model).shape[1])
+    if unstable:
+        eigenvalue = scipy.linalg.eigh(
+            model.stiffness_matrix, model.mass_matrix, eigvals_only=True
+        )[0]
         raise InputError(
-            f"stiffness matrix: not positive semi-definite (eigenvalue {eigenvalues[0]:.4g} "
+            f"stiffness matrix: not positive semi-definite (eigenvalue {eigenvalue:.4g} "
             "1/s^2 of K phi = w^2 M phi): the model is statically unstable"
         )
-    return np.sqrt(np.clip(eigenvalues, 0.0, None)) / (2 * np.pi), shapes
+    return undamped, shapes
+
+
+def _undamped(
+    model: LinearModel, free_count: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+    """Undamped frequencies [Hz] and shapes, which are free (the ``free_count`` eigenvalues
+    nearest 0: exactly 0 Hz), and whether K is indefinite (statically unstable)."""
+    eigenvalues, shapes = scipy.linalg.eigh(model.stiffness_matrix, model.mass_matrix)
+    scale = max(abs(eigenvalues[-1]), 1e-300)
+    free = np.zeros(eigenvalues.size, dtype=bool)
+    free[np.argsort(np.abs(eigenvalues))[:free_count]] = True
+    undamped = np.sqrt(np.clip(eigenvalues, 0.0, None)) / (2 * np.pi)
+    undamped[free] = 0.0
+    unstable = bool(eigenvalues[0] < -_NORMAL_TOLERANCE * scale)
+    return undamped, shapes, free, unstable

@@ -15,7 +15,8 @@ def register(subparsers) -> None:
         description="Damped modes of a linear vehicle model, sorted by natural frequency: "
         "f_n = |lambda| / 2 pi, f_d = |Im lambda| / 2 pi, zeta = -Re lambda / |lambda| from "
         "the state matrix; f_0: the undamped normal mode (K phi = w^2 M phi) each pairs with "
-        "(largest modal assurance criterion).",
+        "(largest modal assurance criterion). A free (rigid-body) mode, lambda = 0, shows zeta "
+        "'free' (null in --json).",
     )
     add_vehicle_option(parser)
     add_model_options(parser)
@@ -34,7 +35,7 @@ def run(args: argparse.Namespace) -> int:
             "dofs": model.dofs,
             "modes": [mode.to_dict() for mode in found],
         }
-        print(json.dumps(document, indent=2))
+        print(json.dumps(document, indent=2, allow_nan=False))
         return 0
     title = f"{model.vehicle.name}: {model.name}, {model.n_dofs} DOF"
     if model.name == "quarter":
@@ -50,8 +51,9 @@ def run(args: argparse.Namespace) -> int:
         undamped = (
             "-" if mode.undamped_frequency_hz is None else f"{mode.undamped_frequency_hz:.3f}"
         )
+        zeta = "free" if mode.damping_ratio is None else f"{mode.damping_ratio:.3f}"
         print(
             f"{number:>4}  {mode.natural_frequency_hz:9.3f}  {mode.damped_frequency_hz:9.3f}"
-            f"  {mode.damping_ratio:6.3f}  {undamped:>9}  {mode.dominant_dof:<24}  {text}"
+            f"  {zeta:>6}  {undamped:>9}  {mode.dominant_dof:<24}  {text}"
         )
     return 0
