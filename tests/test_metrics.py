@@ -520,3 +520,73 @@ def test_metric_inputs_are_checked():
     channels = {"front_left_tire_force": np.ones(100)}
     with pytest.raises(InputError, match="'front_lefft' match no"):
         metrics.ride_summary(channels, FS, static_tire_loads={"front_lefft": 3000.0})
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        # Each once escaped as numpy's ValueError or TypeError; the message names the
+        # argument, its value or shape, and the rule.
+        (
+            lambda: metrics.dynamic_load_coefficient(np.ones((2, 50)), [1000, 2000, 3000]),
+            r"static_load: shape \(3,\) does not broadcast to the leading axes \(2,\) "
+            r"of tire_force \(2, 50\)",
+        ),
+        (
+            lambda: metrics.dynamic_load_coefficient(np.ones(50), "a"),
+            "static_load = 'a': must be static tyre loads \\[N\\], not text",
+        ),
+        (
+            lambda: metrics.vibration_total_value([0.1, 0.2], [0.1, 0.2, 0.3], 0.5),
+            r"a_wx \(2,\), a_wy \(3,\), a_wz \(\): shapes do not broadcast together",
+        ),
+        (
+            lambda: metrics.frequency_weighting("Wk", "abc"),
+            "frequency_hz = 'abc': must be frequencies .* not text",
+        ),
+        (
+            lambda: metrics.frequency_weighting("Wk", 1 + 1j),
+            r"frequency_hz = \(1\+1j\): must be real frequencies .* not complex",
+        ),
+        (
+            lambda: metrics.psd_at([0, 1], [1, 2], "x"),
+            "at_hz = 'x': must be frequencies .* not text",
+        ),
+        (
+            lambda: metrics.rms([[1, 2], [3]]),
+            r"signal = \[\[1, 2\], \[3\]\]: must be numbers in a rectangular array",
+        ),
+        (
+            lambda: metrics.rms([[1 + 1j, 2], [3]]),
+            r"signal = .*: must be numbers in a rectangular array",
+        ),
+    ],
+    ids=[
+        "dlc-load-shape",
+        "dlc-load-text",
+        "vtv-shapes",
+        "weighting-text",
+        "weighting-complex",
+        "psd_at-text",
+        "rms-ragged",
+        "rms-ragged-complex",
+    ],
+)
+def test_malformed_arguments_raise_input_error(call, message):
+    with pytest.raises(InputError, match=message):
+        call()
+
+
+def test_broadcasting_arguments_still_broadcast():
+    """The shape checks refuse only what numpy cannot broadcast: a static load per row, one
+    load for every row, and a_w arrays that broadcast to a (2, 2) table."""
+    force = np.vstack([_sine(400.0, 3.0, 1.0), _sine(200.0, 3.0, 1.0)])
+    expected = 400.0 / math.sqrt(2) / 4000.0  # F0 / (sqrt2 W), as above; 1e-12: round-off
+    assert metrics.dynamic_load_coefficient(force, [4000.0, 2000.0]) == pytest.approx(
+        [expected, expected], rel=1e-12
+    )
+    assert metrics.dynamic_load_coefficient(force, 4000.0) == pytest.approx(
+        [expected, expected / 2], rel=1e-12
+    )
+    table = metrics.vibration_total_value([0.3, 0.0], 0.0, [[0.4], [0.0]])
+    assert table == pytest.approx(np.array([[0.5, 0.4], [0.3, 0.0]]), rel=1e-12)

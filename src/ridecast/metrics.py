@@ -212,9 +212,11 @@ def frequency_weighting(name: str, frequency_hz: ArrayLike) -> NDArray[np.comple
     >>> round(float(abs(frequency_weighting("Wk", 6.3))), 3)  # ISO 2631-1 Table 3: 1.054
     1.054
     """
-    f = np.asarray(frequency_hz, dtype=float)
+    f = _as_array(frequency_hz, "frequency_hz", "frequencies [Hz]")
     if not np.all(np.isfinite(f)) or np.any(f < 0):
-        raise InputError("frequency_hz: frequencies must be finite and >= 0 Hz")
+        raise InputError(
+            f"frequency_hz = {_show(frequency_hz)}: frequencies must be finite and >= 0 Hz"
+        )
     s = 2j * math.pi * f
     response = np.full(f.shape, _parameters(name).gain, dtype=complex)
     for b, a, _ in _analog_sections(name):
@@ -323,13 +325,48 @@ def _steady_state(name: str, fs: float) -> NDArray[np.float64]:
     return steady
 
 
-def _as_signal(values: ArrayLike, field: str = "signal") -> NDArray[np.float64]:
-    if np.iscomplexobj(values):
-        raise InputError(f"{field}: must be real numbers, not complex")
+def _show(value: Any) -> str:
+    """``repr(value)`` on one line, cut at 60 characters: for an error message."""
+    text = " ".join(repr(value).split())
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _as_array(values: ArrayLike, field: str, what: str = "numbers") -> NDArray[np.float64]:
+    """``values`` as an array of floats, or :class:`InputError` naming ``field``, the value
+    and the rule. Converted first (a ragged list fails there, not in a later test), then
+    refused if complex or text."""
     try:
-        x = np.asarray(values, dtype=float)
+        array = np.asarray(values)
     except (TypeError, ValueError):
-        raise InputError(f"{field}: must be an array of numbers") from None
+        raise InputError(
+            f"{field} = {_show(values)}: must be {what} in a rectangular array "
+            "(lists of one length)"
+        ) from None
+    if np.iscomplexobj(array):
+        raise InputError(f"{field} = {_show(values)}: must be real {what}, not complex")
+    if array.dtype.kind in "USV":
+        raise InputError(f"{field} = {_show(values)}: must be {what}, not text")
+    try:
+        return array.astype(float)
+    except (TypeError, ValueError):
+        raise InputError(f"{field} = {_show(values)}: must be {what}") from None
+
+
+def _broadcast(arrays: Mapping[str, NDArray[np.float64]]) -> tuple[int, ...]:
+    """The broadcast shape of ``arrays`` (name -> array), or :class:`InputError` naming
+    them, their shapes and numpy's rule."""
+    try:
+        return np.broadcast_shapes(*(a.shape for a in arrays.values()))
+    except ValueError:
+        shapes = ", ".join(f"{name} {a.shape}" for name, a in arrays.items())
+        raise InputError(
+            f"{shapes}: shapes do not broadcast together (axis by axis from the last, each "
+            "length must be equal or 1)"
+        ) from None
+
+
+def _as_signal(values: ArrayLike, field: str = "signal") -> NDArray[np.float64]:
+    x = _as_array(values, field)
     if x.ndim == 0 or x.shape[-1] == 0:
         raise InputError(f"{field}: needs at least one sample on the last (time) axis")
     if not np.all(np.isfinite(x)):
@@ -465,10 +502,21 @@ def dynamic_load_coefficient(tire_force: ArrayLike, static_load: ArrayLike) -> N
     static_load : array_like
         Static tyre load [N], > 0, broadcastable to the leading axes of ``tire_force``.
     """
-    static = np.asarray(static_load, dtype=float)
+    static = _as_array(static_load, "static_load", "static tyre loads [N]")
     if not np.all(np.isfinite(static)) or np.any(static <= 0):
         raise InputError(f"static_load: static tyre load must be > 0 N, got {static_load!r}")
-    return rms(_as_signal(tire_force, "tire_force")) / static
+    force = _as_signal(tire_force, "tire_force")
+    leading = force.shape[:-1]
+    try:
+        fits = np.broadcast_shapes(static.shape, leading) == leading
+    except ValueError:
+        fits = False
+    if not fits:
+        raise InputError(
+            f"static_load: shape {static.shape} does not broadcast to the leading axes "
+            f"{leading} of tire_force {force.shape} (time on the last axis)"
+        )
+    return rms(force) / static
 
 
 # --------------------------------------------------------------------------- ISO 2631-1
@@ -699,16 +747,14 @@ def vibration_total_value(
         ) from None
     if not all(math.isfinite(k) and k >= 0 for k in (kx, ky, kz)):
         raise InputError(f"multipliers: must be finite and >= 0, got {multipliers!r}")
-    values = []
+    values = {}
     for name, a in (("a_wx", a_wx), ("a_wy", a_wy), ("a_wz", a_wz)):
-        try:
-            value = np.asarray(a, dtype=float)
-        except (TypeError, ValueError):
-            raise InputError(f"{name}: must be numbers [m/s^2], got {a!r}") from None
+        value = _as_array(a, name, "numbers [m/s^2]")
         if not np.all(np.isfinite(value)) or np.any(value < 0):
             raise InputError(f"{name}: weighted RMS values must be finite and >= 0 m/s^2")
-        values.append(value)
-    ax, ay, az = values
+        values[name] = value
+    _broadcast(values)
+    ax, ay, az = values.values()
     return np.sqrt((kx * ax) ** 2 + (ky * ay) ** 2 + (kz * az) ** 2)
 
 
@@ -802,9 +848,9 @@ def psd_at(
     ndarray
         Shape ``(*psd_values.shape[:-1], len(at_hz))`` [U^2/Hz].
     """
-    f = np.asarray(psd_frequency, dtype=float)
-    values = np.asarray(psd_values, dtype=float)
-    at = np.atleast_1d(np.asarray(at_hz, dtype=float))
+    f = _as_array(psd_frequency, "psd_frequency", "frequencies [Hz]")
+    values = _as_array(psd_values, "psd_values", "numbers [U^2/Hz]")
+    at = np.atleast_1d(_as_array(at_hz, "at_hz", "frequencies [Hz]"))
     if at.ndim != 1 or not np.all(np.isfinite(at)):
         raise InputError(f"at_hz: must be finite frequencies in a 1-D list, got {at_hz!r}")
     if f.ndim != 1 or values.shape[-1] != f.size:
