@@ -163,7 +163,35 @@ def test_modes_quarter_options(capsys):
     assert main(["modes", "--model", "quarter", "--corner", "middle"]) == 2
     assert "corner 'middle'" in capsys.readouterr().err
     assert main(["modes", "--model", "quarter", "--sprung-mass", "-3"]) == 2
-    assert "sprung_mass = -3.0" in capsys.readouterr().err
+    assert "--sprung-mass = -3.0: must be > 0" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("mass", ["1e-9", "2e6", "nan"])
+def test_sprung_mass_option_obeys_the_vehicle_file_rule(capsys, mass):
+    """--sprung-mass 1e-9 once gave a 2.86e11 Hz mode (exit 0); the option now takes the
+    masses a vehicle file takes (finite, 1e-3..1e6 kg), with the same message."""
+    assert main(["modes", "--model", "quarter", "--sprung-mass", mass]) == 2
+    err = capsys.readouterr().err
+    assert f"--sprung-mass = {float(mass)!r}: " in err
+    assert "Traceback" not in err
+
+
+def test_sprung_mass_rule_is_the_vehicle_files(capsys, wu2020):
+    from ridecast.errors import InputError
+    from ridecast.vehicle import loads_vehicle, preset_text
+
+    rule = "1e-09: outside 0.001..1e+06 kg, beyond any road vehicle (check the units)"
+    with pytest.raises(InputError) as in_file:
+        loads_vehicle(preset_text("wu2020").replace("mass = 80.0", "mass = 1e-9"))
+    assert f"seat.mass = {rule}" in str(in_file.value)
+    with pytest.raises(InputError) as in_model:
+        models.quarter_car(wu2020, sprung_mass=1e-9)
+    assert str(in_model.value) == f"sprung_mass = {rule}"
+    with pytest.raises(InputError, match="sprung_mass = True: must be a number"):
+        models.quarter_car(wu2020, sprung_mass=True)
+    for edge in ("0.001", "1e6"):  # the range's ends are in it
+        assert main(["modes", "--model", "quarter", "--sprung-mass", edge, "--json"]) == 0
+        assert json.loads(capsys.readouterr().out)["model"] == "quarter"
 
 
 def test_full8_needs_a_seat(capsys):

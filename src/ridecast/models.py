@@ -30,7 +30,7 @@ from ridecast.assembly import Assembler, Coefficients, body_point_lateral, body_
 from ridecast.decouple import equivalent_corner_masses
 from ridecast.errors import InputError
 from ridecast.names import MODEL_NAMES
-from ridecast.vehicle import CORNERS, Corner, Vehicle, check_corner
+from ridecast.vehicle import CORNERS, Corner, Vehicle, check_corner, check_mass
 
 #: Standard gravity. [m/s^2]
 GRAVITY = 9.80665
@@ -317,13 +317,14 @@ def quarter_car(
 ) -> LinearModel:
     """Quarter car of one corner, 2 DOF (``heave`` of the sprung mass, ``<corner>_wheel``).
 
-    The sprung mass defaults to the corner's equivalent mass (Wu 2020, Eqs. 25-28).
+    The sprung mass defaults to the corner's equivalent mass (Wu 2020, Eqs. 25-28); one given
+    must pass the check of a vehicle file's masses (:func:`ridecast.vehicle.check_mass`: a
+    finite number from 1e-3 to 1e6 kg).
     """
     check_corner(corner)
     if sprung_mass is None:
         sprung_mass = corner_masses(vehicle)[corner]
-    if not (isinstance(sprung_mass, int | float) and np.isfinite(sprung_mass) and sprung_mass > 0):
-        raise InputError(f"sprung_mass = {sprung_mass!r}: must be a finite number > 0")
+    sprung_mass = check_mass("sprung_mass", sprung_mass)  # the rule of vehicle files' masses
     spec = vehicle.corners[corner]
     wheel, road = f"{corner}_wheel", f"{corner}_road"
     asm = Assembler(["heave", wheel], [road])

@@ -44,7 +44,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from ridecast.errors import VehicleError
+from ridecast.errors import InputError, VehicleError
 
 #: Corner names in the order used by every array in ridecast.
 CORNERS: tuple[str, ...] = ("front_left", "front_right", "rear_left", "rear_right")
@@ -287,6 +287,17 @@ def _check_number(where: str, value: Any, rule: tuple) -> list[str]:
     if not predicate(value):
         return [f"{where} = {value!r}: {text}"]
     return _magnitude(where, value)
+
+
+def check_mass(where: str, value: Any) -> float:
+    """``value`` if a vehicle file would accept it as a mass [kg] (a finite number > 0,
+    within the ``_MAGNITUDES`` range of masses: 1e-3..1e6 kg), else :class:`InputError`
+    whose message starts with ``where`` (for a mass given elsewhere than in a vehicle file,
+    such as the quarter car's sprung mass)."""
+    problems = _check_number(where, value, _POSITIVE)
+    if problems:
+        raise InputError(problems)
+    return float(value)
 
 
 def _check_values(vehicle: Vehicle, where: dict[str, str] | None = None) -> list[str]:

@@ -37,8 +37,8 @@ def add_model_options(parser: argparse.ArgumentParser, default: str = "full8") -
         type=float,
         default=None,
         metavar="KG",
-        help="quarter car sprung mass [kg] (default: the equivalent corner mass, Wu 2020 "
-        "Eqs. 25-28)",
+        help="quarter car sprung mass [kg], 0.001 to 1e6 as in vehicle files (default: the "
+        "equivalent corner mass, Wu 2020 Eqs. 25-28)",
     )
 
 
@@ -61,13 +61,15 @@ def build_model(args: argparse.Namespace):
     """The model selected by :func:`add_vehicle_option` and :func:`add_model_options`."""
     from ridecast.errors import InputError
     from ridecast.models import build
+    from ridecast.vehicle import check_mass
 
     vehicle = load_vehicle(args.vehicle, getattr(args, "command", None))
     options = {}
     if args.model == "quarter":
         options["corner"] = args.corner or "front_left"
         if args.sprung_mass is not None:
-            options["sprung_mass"] = args.sprung_mass
+            # The rule of a vehicle file's masses, in the option's name.
+            options["sprung_mass"] = check_mass("--sprung-mass", args.sprung_mass)
     elif args.corner is not None or args.sprung_mass is not None:
         raise InputError(f"--corner and --sprung-mass apply to --model quarter, not {args.model}")
     model = build(vehicle, args.model, **options)
