@@ -159,3 +159,38 @@ def test_text_output_has_every_table(study):
     for title in ("Table 1", "Table 2", "Table 3", "Table 4", "Forecast errors", "Errata"):
         assert title in text
     assert "-1335.3" in text  # the negative decoupled yaw inertia (README erratum 5)
+
+
+def test_table_4_says_where_each_psd_is_read(study):
+    """The full car's pitch and roll PSD are read at its heave mode (as the paper's one
+    full-car column, 1.2 Hz), not at the pitch and roll modes printed above them: the keys,
+    the text and the HTML say so. The values are those of psd_at at the heave mode (the same
+    computation: exactly equal) and differ from the PSD at the pitch and roll modes."""
+    from ridecast import metrics
+    from ridecast.report import html_report
+
+    table = study.tables["table4"]
+    heave = table["frequency_hz"]["full_heave_mode"]
+    assert table["psd_read_at_hz"] == {
+        "full": heave,
+        "front_quarter": table["frequency_hz"]["front_quarter"],
+        "rear_quarter": table["frequency_hz"]["rear_quarter"],
+    }
+    fs = 1.0 / SHORT.dt
+    for configuration in cs.CONFIGURATIONS:
+        entry = table[configuration]
+        assert not {"full_vertical", "full_pitch", "full_roll"} & set(entry)
+        for label, channel, mode in (
+            ("pitch", "pitch_acc", "full_pitch_mode"),
+            ("roll", "roll_acc", "full_roll_mode"),
+        ):
+            f, p = metrics.psd(study.full[configuration][channel], fs)
+            value = entry[f"full_{label}_at_heave_mode"]
+            assert value == float(metrics.psd_at(f, p, [heave])[0])
+            assert value != float(metrics.psd_at(f, p, [table["frequency_hz"][mode]])[0])
+    text = cs.format_tables(study)
+    assert f"all three channels read at its heave mode {heave:.3f} Hz" in text
+    assert f"passive  full @ {heave:.3f} Hz: vertical" in text
+    report = html_report(study, {})
+    assert f"full pitch @ heave mode {heave:.3f} Hz" in report
+    assert f"full roll @ heave mode {heave:.3f} Hz" in report

@@ -380,7 +380,9 @@ def _tables(vehicle: Any, full: dict, rigs: dict, fs: float) -> dict[str, Any]:
         table3["paper"] = dict(zip([float(f) for f in range(1, 11)], PAPER_TABLE_3, strict=True))
         tables["table3"] = table3
     # Table 4: undamped natural frequencies (of the normal modes the damped modes pair with)
-    # and the PSD there.
+    # and the PSD there. The full car's three channels (vertical, pitch, roll) are all read
+    # at its heave mode, as the paper's single full-car column (1.2 Hz) is, not at the pitch
+    # and roll modes; each quarter car at its own mode. The keys say so.
     full_modes = [m for m in modal.modes(full_car(vehicle, seat=vehicle.seat is not None))]
     body_modes = {
         m.dominant_dof: m.undamped_frequency_hz
@@ -399,6 +401,11 @@ def _tables(vehicle: Any, full: dict, rigs: dict, fs: float) -> dict[str, Any]:
             "front_quarter": quarter["front"],
             "rear_quarter": quarter["rear"],
         },
+        "psd_read_at_hz": {
+            "full": body_modes["heave"],
+            "front_quarter": quarter["front"],
+            "rear_quarter": quarter["rear"],
+        },
         "paper": PAPER_TABLE_4,
     }
     for configuration in CONFIGURATIONS:
@@ -410,7 +417,7 @@ def _tables(vehicle: Any, full: dict, rigs: dict, fs: float) -> dict[str, Any]:
             ("roll", "roll_acc"),
         ):
             f, p = metrics.psd(full[configuration][channel], fs)
-            entry[f"full_{label}"] = float(metrics.psd_at(f, p, [f_full])[0])
+            entry[f"full_{label}_at_heave_mode"] = float(metrics.psd_at(f, p, [f_full])[0])
         for axle, corner in (("front", "front_left"), ("rear", "rear_left")):
             f, p = metrics.psd(rigs[configuration].corners[corner].sprung_acc, fs)
             entry[f"{axle}_quarter_vertical"] = float(metrics.psd_at(f, p, [quarter[axle]])[0])
@@ -511,18 +518,24 @@ def format_tables(study: CaseStudy) -> str:
         f"{f4['full_pitch_mode']:.3f}, roll {f4['full_roll_mode']:.3f} Hz (paper: first "
         "1.2 Hz); quarter cars: front "
         f"{f4['front_quarter']:.3f} Hz (paper 1.3), rear {f4['rear_quarter']:.3f} Hz (paper 1.1)",
+        f"  PSD of the full car, all three channels read at its heave mode "
+        f"{f4['full_heave_mode']:.3f} Hz (the paper's one column, 1.2 Hz; not at the pitch or "
+        "roll mode); of each quarter car at its own mode",
     ]
     p4 = PAPER_TABLE_4
     for configuration in CONFIGURATIONS:
         e = t["table4"][configuration]
         lines.append(
-            f"  {configuration:<8} full @ heave mode: vertical {e['full_vertical']:.3g}, pitch "
-            f"{e['full_pitch']:.3g}, roll {e['full_roll']:.3g}; front quarter "
-            f"{e['front_quarter_vertical']:.3g}, rear quarter {e['rear_quarter_vertical']:.3g}"
+            f"  {configuration:<8} full @ {f4['full_heave_mode']:.3f} Hz: vertical "
+            f"{e['full_vertical_at_heave_mode']:.3g}, pitch {e['full_pitch_at_heave_mode']:.3g}, "
+            f"roll {e['full_roll_at_heave_mode']:.3g}; front quarter @ "
+            f"{f4['front_quarter']:.3f} Hz {e['front_quarter_vertical']:.3g}, rear quarter @ "
+            f"{f4['rear_quarter']:.3f} Hz {e['rear_quarter_vertical']:.3g}"
         )
     lines.append(
-        f"  paper    full: vertical {p4['vertical']['full']}, pitch {p4['pitch']['full']}, roll "
-        f"{p4['roll']['full']}; front quarter {p4['vertical']['front_quarter']}, rear quarter "
+        f"  paper    full @ 1.2 Hz: vertical {p4['vertical']['full']}, pitch "
+        f"{p4['pitch']['full']}, roll {p4['roll']['full']}; front quarter @ 1.3 Hz "
+        f"{p4['vertical']['front_quarter']}, rear quarter @ 1.1 Hz "
         f"{p4['vertical']['rear_quarter']}"
     )
     lines += ["", "14-DOF car with the lateral input: RMS [m/s^2, rad/s^2]"]

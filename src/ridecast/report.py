@@ -334,23 +334,29 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
         rows.append(
             [
                 configuration,
-                e["full_vertical"],
-                e["full_pitch"],
-                e["full_roll"],
+                e["full_vertical_at_heave_mode"],
+                e["full_pitch_at_heave_mode"],
+                e["full_roll_at_heave_mode"],
                 e["front_quarter_vertical"],
                 e["rear_quarter_vertical"],
             ]
         )
-    rows.append(["paper", 0.44, 0.01, 0.17, 0.06, 0.003])
+    rows.append(["paper (at 1.2, 1.3, 1.1 Hz)", 0.44, 0.01, 0.17, 0.06, 0.003])
+    heave = f"{f4['full_heave_mode']:.3f} Hz"
+    parts.append(
+        "<p>The full car's pitch and roll PSD are read at its heave mode, as its vertical PSD "
+        "and the paper's one full-car column (1.2 Hz) are, not at the pitch and roll modes "
+        "above; each quarter car's at its own mode.</p>"
+    )
     parts.append(
         _table_html(
             [
                 "PSD",
-                "full vertical @ heave mode",
-                "full pitch",
-                "full roll",
-                "front quarter vertical @ its mode",
-                "rear quarter vertical",
+                f"full vertical @ heave mode {heave}",
+                f"full pitch @ heave mode {heave}",
+                f"full roll @ heave mode {heave}",
+                f"front quarter vertical @ its mode {f4['front_quarter']:.3f} Hz",
+                f"rear quarter vertical @ its mode {f4['rear_quarter']:.3f} Hz",
             ],
             rows,
         )
