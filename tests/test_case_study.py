@@ -194,3 +194,34 @@ def test_table_4_says_where_each_psd_is_read(study):
     report = html_report(study, {})
     assert f"full pitch @ heave mode {heave:.3f} Hz" in report
     assert f"full roll @ heave mode {heave:.3f} Hz" in report
+
+
+def test_claims_about_the_paper_are_computed_for_the_car():
+    # The errata said "the natural frequencies agree" and the report "8-DOF" for any car:
+    # mpe2023 (no seat: 7-DOF) has 1.52 / 1.47 / 1.59 Hz against the paper's 1.2 / 1.3 / 1.1.
+    from ridecast.case_study import _frequency_agreement, planar_model
+    from ridecast.vehicle import load_vehicle
+
+    wu2020 = {"full_heave_mode": 1.240, "front_quarter": 1.300, "rear_quarter": 1.100}
+    mpe2023 = {"full_heave_mode": 1.519, "front_quarter": 1.468, "rear_quarter": 1.595}
+    assert _frequency_agreement(wu2020).startswith("the natural frequencies agree")
+    assert "do not agree" in _frequency_agreement(mpe2023)
+    assert "1.52 / 1.2" in _frequency_agreement(mpe2023)
+    assert planar_model(load_vehicle("wu2020")) == "8-DOF"
+    assert planar_model(load_vehicle("mpe2023")) == "7-DOF"
+
+
+def test_an_existing_directory_that_cannot_be_written_fails_before_the_run(tmp_path, monkeypatch):
+    # An existing but read-only --out (/sys/kernel as root) passed, the run took its 18 s and
+    # then failed on the first figure with the tables never printed. The probe is a
+    # temporary file (faked to fail here: the tests may run as root, whom chmod does not stop).
+    import tempfile
+
+    def refuse(*args, **kwargs):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(tempfile, "TemporaryFile", refuse)
+    from ridecast.errors import InputError
+
+    with pytest.raises(InputError, match="cannot write in it"):
+        cs.prepare_directory(tmp_path)

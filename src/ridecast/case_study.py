@@ -188,13 +188,21 @@ def check_config(config: CaseStudyConfig) -> list[str]:
 
 
 def prepare_directory(directory: str | Path) -> Path:
-    """Create the output directory (and parents) now, so that a bad ``--out`` fails before
-    the run rather than after it."""
+    """Create the output directory (and parents) now and check that files can be written in
+    it, so that a bad ``--out`` fails before the run rather than after it."""
+    import tempfile
+
     directory = Path(directory)
     try:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         raise InputError(f"--out {str(directory)!r}: cannot create ({error})") from None
+    try:
+        with tempfile.TemporaryFile(dir=directory):
+            pass
+    except OSError as error:
+        reason = error.strerror or error
+        raise InputError(f"--out {str(directory)!r}: cannot write in it ({reason})") from None
     return directory
 
 
@@ -274,7 +282,7 @@ def run_case_study(
         }
         for name in CONFIGURATIONS
     }
-    errata = _errata(report, forecasts)
+    errata = _errata(report, forecasts, tables["table4"]["frequency_hz"])
     return CaseStudy(
         config=config,
         vehicle=vehicle,
@@ -426,7 +434,29 @@ def _tables(vehicle: Any, full: dict, rigs: dict, fs: float) -> dict[str, Any]:
     return tables
 
 
-def _errata(report: Any, forecasts: dict) -> list[str]:
+def planar_model(vehicle: Any) -> str:
+    """The direct full car's name: 8-DOF with a seat, 7-DOF without."""
+    return "8-DOF" if vehicle.seat is not None else "7-DOF"
+
+
+def _frequency_agreement(frequency_hz: dict[str, float | None]) -> str:
+    """Whether the car's Table 4 frequencies agree with the paper's (given to 0.1 Hz: within
+    0.05 Hz), said with the numbers."""
+    ours = {
+        "full": frequency_hz["full_heave_mode"],
+        "front_quarter": frequency_hz["front_quarter"],
+        "rear_quarter": frequency_hz["rear_quarter"],
+    }
+    paper = PAPER_TABLE_4["frequency_hz"]
+    pairs = ", ".join(
+        f"{'n/a' if ours[k] is None else f'{ours[k]:.2f}'} / {paper[k]:g}" for k in paper
+    )
+    agree = all(ours[k] is not None and abs(ours[k] - paper[k]) <= 0.05 for k in paper)
+    verdict = "agree" if agree else "do not agree"
+    return f"the natural frequencies {verdict} (full heave, front, rear quarter: {pairs} Hz)"
+
+
+def _errata(report: Any, forecasts: dict, frequency_hz: dict[str, float | None]) -> list[str]:
     errata = list(report.warnings)
     errata += [
         "Eq. 45 and Eq. 46 both read y''_c; Eq. 45 is the vertical one, z''_c from z_e1..z_e4 "
@@ -444,8 +474,9 @@ def _errata(report: Any, forecasts: dict) -> list[str]:
         "and F_p (statically indeterminate, README erratum 8): the forecast takes the rig's "
         "measured corner forces.",
         "The paper gives no corner, seat or tyre values, no speed, road realisation or control "
-        "law: its tables are reproduced in form only; the natural frequencies agree, the "
-        "acceleration levels and several differences and orderings do not (README erratum 9).",
+        f"law: its tables are reproduced in form only; {_frequency_agreement(frequency_hz)}; "
+        "the acceleration levels and several differences and orderings do not (README erratum "
+        "9, for the wu2020 car).",
     ]
     paper = forecasts["passive"]["paper"].channels["pitch_acc"]
     naive = forecasts["passive"]["naive"].channels["pitch_acc"]
@@ -539,7 +570,7 @@ def format_tables(study: CaseStudy) -> str:
         f"{p4['vertical']['rear_quarter']}"
     )
     lines += ["", "14-DOF car with the lateral input: RMS [m/s^2, rad/s^2]"]
-    planar = "8-DOF" if study.vehicle.seat is not None else "7-DOF"
+    planar = planar_model(study.vehicle)
     for configuration in CONFIGURATIONS:
         e = t["lateral"][configuration]
         lines.append(

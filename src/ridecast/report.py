@@ -125,7 +125,8 @@ def figure_heave_seat(study: Any, path: Path) -> None:
     channels = [("heave_acc", "heave acc.", "m/s²")]
     if "seat_acc" in study.full["passive"]:
         channels.append(("seat_acc", "seat acc.", "m/s²"))
-    _time_and_psd(study, path, channels, "Vertical vibration of the body and the driver")
+    subject = "the body and the driver" if len(channels) > 1 else "the body"
+    _time_and_psd(study, path, channels, f"Vertical vibration of {subject}")
 
 
 def figure_pitch_roll(study: Any, path: Path) -> None:
@@ -208,7 +209,7 @@ def _fmt(value: Any) -> str:
 
 def html_report(study: Any, figures: dict[str, str]) -> str:
     """The report as one HTML string, figures embedded as base64 PNG."""
-    from ridecast.case_study import CONFIGURATIONS, ERROR_CHANNELS, PAPER_TABLE_3
+    from ridecast.case_study import CONFIGURATIONS, ERROR_CHANNELS, PAPER_TABLE_3, planar_model
 
     t = study.tables
     parts = [
@@ -372,9 +373,9 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
                 "lateral [m/s²]",
                 "yaw [rad/s²]",
                 "heave 14-DOF",
-                "heave 8-DOF",
+                f"heave {planar_model(study.vehicle)}",
                 "roll 14-DOF",
-                "roll 8-DOF",
+                f"roll {planar_model(study.vehicle)}",
             ],
             [
                 [
@@ -397,7 +398,8 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
     )
     parts.append(
         "<h2>Forecast errors</h2><p>Relative RMS error of each forecast from the rig records "
-        "against the direct full-vehicle (8-DOF) simulation on the same wheel inputs, %. For the "
+        "against the direct full-vehicle "
+        f"({planar_model(study.vehicle)}) simulation on the same wheel inputs, %. For the "
         "active corners the assembly forecast is not given the control law: it replays the rig's "
         "actuator force open loop (given the law, <code>ridecast forecast --controller</code> "
         "closes the loop on the assembled car instead).</p>"
@@ -436,10 +438,14 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
 
 
 def format_config(study: Any) -> str:
-    """One sentence with the case study's settings (vehicle, road, speed, control law, noise)."""
+    """One sentence with the case study's settings (ridecast version, vehicle and its source,
+    road, speed, control law, noise)."""
+    from ridecast import __version__
+
     c = study.config
     return (
-        f"Vehicle {study.vehicle.name}; ISO 8608 class {c.road_class} vertical and class "
+        f"ridecast {__version__}. Vehicle {study.vehicle.name} ({study.vehicle.source}); "
+        f"ISO 8608 class {c.road_class} vertical and class "
         f"{c.lateral_class} lateral roughness, road seed {c.seed}; {c.speed:g} m/s for "
         f"{c.duration:g} s at {1 / c.dt:g} Hz; active corners: {c.controller} (assumed: the "
         f"paper gives no control law); rig noise {c.noise:g} (relative RMS)."

@@ -71,6 +71,9 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_files:
         cs.prepare_directory(args.out)  # a bad --out fails now, not after the run
     study = cs.run_case_study(config, progress=progress)
+    if not args.json:
+        print(cs.format_tables(study))  # before the files: a failing write keeps the tables
+        sys.stdout.flush()
     written = {}
     if not args.no_files:
         if progress:
@@ -79,7 +82,6 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({**study.to_dict(), "written": written}, indent=2))
         return 0
-    print(cs.format_tables(study))
     if written:
         print()
         print(
