@@ -13,7 +13,7 @@ from ridecast import forecast as fc
 from ridecast import rig
 from ridecast.errors import InputError
 from ridecast.models import corner_masses
-from ridecast.road import iso8608_profile, road_wheel_inputs, wheel_inputs
+from ridecast.road import iso8608_profile, road_wheel_inputs, spline_rate, wheel_inputs
 from ridecast.vehicle import CORNERS, PAPER_CORNER_INDEX, load_vehicle
 
 
@@ -242,12 +242,53 @@ def test_assembly_with_noise_stays_close(paper_car_case):
     inputs = road_wheel_inputs(vehicle, 20.0, 6.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)
     noisy = rig.virtual_rig_from_inputs(vehicle, inputs, noise=0.02, seed=1)
     errors = fc.channel_errors(fc.forecast(noisy, vehicle, "assembly").channels, reference)
-    # 2 % white noise on travel is amplified by the differentiation for the damping fit;
-    # the least squares over 1200 samples keeps the forecast within a few percent: measured
-    # 4.0-4.3 % (heave) and 4.9-5.4 % (pitch) over noise seeds 0-5, so 7 % bounds it; a
-    # noise-free rig gives < 0.5 % (test_paper_car_methods_are_not_exact).
-    assert errors["heave_acc"]["relative_rms_error"] < 0.07
-    assert errors["pitch_acc"]["relative_rms_error"] < 0.07
+    # 2 % white noise on travel is amplified by the differentiation for the damping fit; the
+    # fit band (SUSPENSION_FIT_BAND) leaves most of it out: measured 0.25-0.52 % (heave) and
+    # 0.27-0.55 % (pitch) over noise seeds 0-5 (4.0-4.3 % and 4.9-5.4 % before the band), so
+    # 2 % bounds it; a noise-free rig gives < 0.5 % (test_paper_car_methods_are_not_exact).
+    assert errors["heave_acc"]["relative_rms_error"] < 0.02
+    assert errors["pitch_acc"]["relative_rms_error"] < 0.02
+
+
+def test_suspension_fit_is_not_biased_by_noise_on_the_travel(paper_car_case):
+    # Noise on the travel is noise on a regressor (its rate, differentiated, most of all):
+    # least squares is biased low (errors in variables). With 5 % noise on every channel the
+    # unfiltered fit gave c 18-21 % low and a 14.5 % heave error (the reviewer's rig, seed
+    # 2020, 10 s); in the fit band, over noise seeds 0-9 on this 6 s record, k errs by -0.7 to
+    # +0.5 %, c by -1.5 to +0.8 %, the heave forecast by 0.9-1.7 %, the fit's residual <= 0.08.
+    # Bounds: 2 % (k), 4 % (c), 3 % (heave), about twice the worst measured.
+    vehicle, _, reference = paper_car_case
+    inputs = road_wheel_inputs(vehicle, 20.0, 6.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)
+    noisy = rig.virtual_rig_from_inputs(vehicle, inputs, noise=0.05, seed=4)
+    result = fc.forecast(noisy, vehicle, "assembly")
+    for corner, fit in result.details["identified_corners"].items():
+        spec = vehicle.corners[corner]
+        assert fit["spring_stiffness"] == pytest.approx(spec.spring_stiffness, rel=0.02), corner
+        assert fit["damping"] == pytest.approx(spec.damping, rel=0.04), corner
+        assert fit["relative_rms_residual"] < fc.SUSPENSION_FIT_RESIDUAL
+    assert not any("unexplained" in w for w in result.details["warnings"])
+    errors = fc.channel_errors(result.channels, reference)
+    assert errors["heave_acc"]["relative_rms_error"] < 0.03
+
+
+def test_suspension_fit_warns_when_the_linear_model_does_not_fit(paper_car_case):
+    # A bilinear damper, 3 times stiffer in rebound (extension) than in compression with the
+    # same mean rate (rear left), is not F = -k s - c s': the linear fit leaves 20 % of the force
+    # unexplained (measured 0.199), above SUSPENSION_FIT_RESIDUAL (0.15); the noise-free
+    # linear corners leave 1e-4 (bound 1e-3).
+    vehicle, records, _ = paper_car_case
+    corners = dict(records.corners)
+    record = corners["rear_left"]
+    c = vehicle.corners["rear_left"].damping
+    rate = spline_rate(records.time, record.travel)
+    bilinear = record.force() + c * rate - c * np.where(rate > 0, 1.5, 0.5) * rate
+    corners["rear_left"] = dataclasses.replace(record, suspension_force=bilinear)
+    result = fc.forecast(dataclasses.replace(records, corners=corners), vehicle, "assembly")
+    fits = result.details["identified_corners"]
+    assert fits["rear_left"]["relative_rms_residual"] > fc.SUSPENSION_FIT_RESIDUAL
+    assert fits["front_left"]["relative_rms_residual"] < 1e-3
+    warned = [w for w in result.details["warnings"] if "unexplained" in w]
+    assert len(warned) == 1 and warned[0].startswith("rear_left"), warned
 
 
 def test_paper_car_methods_are_not_exact(paper_car_case):

@@ -75,7 +75,9 @@ Methods (:data:`METHODS`)
     the vehicle's real body (mass, inertias, geometry, seat) into the 8-DOF (or 7-DOF) full car
     of :mod:`ridecast.models`, driven by the rig's road columns. Identification per corner
     (:func:`identify_corner`, :func:`identify_tire`): the suspension force F_i (step 2)
-    regressed by least squares on the travel s and its rate s': F = -k s - c s'; the tyre from
+    regressed by least squares on the travel s and its rate s': F = -k s - c s', in a band
+    that holds the body mode and the wheel hop (:data:`SUSPENSION_FIT_BAND`; a fit that leaves
+    much of the force unexplained warns, :data:`SUSPENSION_FIT_RESIDUAL`); the tyre from
     the tyre force the record implies, F_t = F_i + m_u a_u, regressed on the tyre deflection and
     its rate; the unsprung mass from ``rig.toml`` (else the vehicle file). A tyre that cannot be
     identified (a record shorter than 3.3 s, a rig sampled below 50 Hz, a poor fit) is taken
@@ -504,6 +506,39 @@ def _forecast_channels(outputs: dict[str, NDArray[np.float64]]) -> dict[str, NDA
     return {name: outputs[name] for name in names if name in outputs}
 
 
+#: Band [Hz] of the suspension fit (:func:`identify_corner`). It keeps the two modes whose
+#: content fixes k and c: the body mode of cars (about 1-1.5 Hz; the quarter cars of the
+#: paper's car 1.32 Hz front, 1.11 Hz rear), where the travel and the spring force are
+#: largest, and the wheel hop (10-15 Hz; 11.8 and 12.3 Hz), where the travel rate and the
+#: damper force are. Below the lower edge, half the lowest body mode, a travel sensor's
+#: offset and drift and a force's preload, which the dynamic relation does not hold; above
+#: the upper edge, the travel's measurement noise, which the differentiation amplifies in
+#: proportion to frequency, outweighs the travel rate and biases c low (errors in variables:
+#: with 5 % noise on every channel and no band, c came out 21 % low). Its upper edge is at
+#: most 0.3 x the sample rate.
+SUSPENSION_FIT_BAND = (0.5, 20.0)
+
+#: Relative RMS residual of the suspension fit (in its band) above which the forecast warns
+#: that the corner is not the linear spring-damper the assembly takes it for. On the paper's
+#: car a passive linear corner leaves 1e-4 noise-free and 0.06-0.10 with 5 % noise on every
+#: channel (2-6 s records); 0.15 is passed by 8-10 % noise and by a damper 3 times stiffer in
+#: rebound than in compression (0.20; 2 times: 0.14).
+SUSPENSION_FIT_RESIDUAL = 0.15
+
+
+def _mirror_filtered(sections: NDArray, values: NDArray) -> NDArray:
+    """``values`` (n_t, ...) through the zero-phase filter ``sections`` along axis 0, the
+    record mirrored (even extension) over its whole length at both ends.
+
+    Not scipy's default odd extension: that one steps by twice an end sample's value, and the
+    spline rate's end samples are the least accurate (a noisy one most of all); through the
+    band's high-pass part the step rings for about a period of the lower edge, and with 5 %
+    noise on the travel it biased the identified damping by -10 %."""
+    from scipy import signal
+
+    return signal.sosfiltfilt(sections, values, axis=0, padtype="even", padlen=len(values) - 1)
+
+
 def identify_corner(
     time: NDArray[np.float64], travel: NDArray[np.float64], force: NDArray[np.float64]
 ) -> dict[str, float]:
@@ -511,27 +546,45 @@ def identify_corner(
 
     Parameters
     ----------
-    time : (n_t,) [s]; travel s : (n_t,) [m], positive in extension; force F : (n_t,) force
-        on the sprung mass, z up [N].
+    time : (n_t,) uniform sample times [s]; travel s : (n_t,) [m], positive in extension;
+        force F : (n_t,) force on the sprung mass, z up [N].
 
     Returns
     -------
     dict: ``spring_stiffness`` k [N/m], ``damping`` c [N s/m], ``relative_rms_residual``
-    (rms of the residual force over rms of F; near 0 for a passive linear corner).
+    (rms of the residual force over rms of F, both in the fit band; near 0 for a passive
+    linear corner).
+
     The travel rate is the derivative of the cubic spline through the travel samples
-    (``scipy.interpolate.CubicSpline``, not-a-knot; fourth-order accurate, relative error of
+    (:func:`ridecast.road.spline_rate`, not-a-knot; fourth-order accurate, relative error of
     the order of (omega dt)^4 / 100 inside the record: 1e-4 at 10 Hz and 200 Hz sampling;
-    plain central differences would give (omega dt)^2 / 6 = 1.6 % there and bias c).
+    plain central differences would give (omega dt)^2 / 6 = 1.6 % there and bias c). Both
+    sides of the (linear) relation pass through the same zero-phase band-pass
+    (:data:`SUSPENSION_FIT_BAND`, 2nd-order Butterworth forward and backward, the record
+    mirrored at its ends), which keeps the relation and leaves out the differentiated noise
+    of the travel above the wheel hop: noise on the travel is noise on a regressor, which
+    biases the least squares low (errors in variables). On the virtual rig of the paper's car
+    (200 Hz, 10 s, class C road, seed 2020) k and c come out within 1e-4 noise-free and, with
+    5 % noise on every channel, c 0.4 % low on average over noise seeds (without the band: 18 %
+    low, 1427 for 1800 N s/m on the front left).
     """
-    rate = spline_rate(time, travel)
-    design = np.column_stack([-travel, -rate])
-    scale = np.linalg.norm(design, axis=0)
-    if np.any(scale == 0):
+    sections, high = _band_pass(time, SUSPENSION_FIT_BAND)
+    if sections is None:
+        raise InputError(
+            f"rig record: a sample rate of {1.0 / float(time[1] - time[0]):g} Hz is too low to "
+            f"identify the suspension (its fit band ends at 0.3 x the sample rate, {high:.3g} "
+            f"Hz, not above the band's lower edge {SUSPENSION_FIT_BAND[0]:g} Hz)"
+        )
+    if np.ptp(travel) == 0:
         raise InputError("rig record: the travel column is constant; cannot identify the corner")
-    solution, *_ = np.linalg.lstsq(design / scale, force, rcond=None)
+    rate = spline_rate(time, travel)
+    filtered = _mirror_filtered(sections, np.column_stack([-travel, -rate, force]))
+    design, target = filtered[:, :2], filtered[:, 2]
+    scale = np.linalg.norm(design, axis=0)
+    solution, *_ = np.linalg.lstsq(design / scale, target, rcond=None)
     k, c = solution / scale
-    residual = force - design @ (solution / scale)
-    rms_force = float(np.sqrt(np.mean(force**2))) or 1.0
+    residual = target - design @ (solution / scale)
+    rms_force = float(np.sqrt(np.mean(target**2))) or 1.0
     return {
         "spring_stiffness": float(k),
         "damping": float(c),
@@ -669,6 +722,14 @@ def _identified_vehicle(
                 "suspension_force, or declare the corner active in rig.toml)"
             )
             continue
+        elif fit["relative_rms_residual"] > SUSPENSION_FIT_RESIDUAL:
+            warnings.append(
+                f"{corner}: the linear spring-damper fit (k {k:.4g} N/m, c {c:.4g} N s/m) leaves "
+                f"{fit['relative_rms_residual']:.0%} of the suspension force unexplained in "
+                f"{SUSPENSION_FIT_BAND[0]:g}-{SUSPENSION_FIT_BAND[1]:g} Hz (a nonlinear or "
+                "friction damper, an actuator not declared active in rig.toml, or heavy noise?); "
+                "the assembly uses it"
+            )
         unsprung_mass = spec.unsprung_mass if record.unsprung_mass is None else record.unsprung_mass
         tire_force = force + unsprung_mass * record.unsprung_acc
         try:
