@@ -219,6 +219,41 @@ def test_non_uniform_time_and_resample(rig_dir):
     np.testing.assert_allclose(np.diff(back.time), 0.005, rtol=1e-9)
 
 
+def test_clock_timestamps_are_read_from_the_first_sample(rig_dir, vehicle):
+    # A logger's Unix time (1.7e9 s) written in full: doubles hold the 5 ms step there only to
+    # 2.4e-7 s, which scipy.signal.lsim refused ("Time steps are not equally spaced", a
+    # traceback from `ridecast forecast --method paper`). The time base is the files' time
+    # from the first sample, the origin kept in the metadata; every method then forecasts
+    # what it forecasts from the same records at t = 0: identically (measured 0; bound 1e-12
+    # of the peak). Resampled, the interpolation follows the clock's times, which are off the
+    # grid by up to 2.4e-7 s (5e-5 of a step): measured 7e-6 of the peak, bound 1e-4.
+    from ridecast import forecast as fc
+
+    plain = rig.read_rig(rig_dir)
+    epoch = 1.7e9
+    for corner in CORNERS:
+        path = rig_dir / f"{corner}.csv"
+        lines = path.read_text().splitlines()
+        header = lines[1].split(",")
+        table = np.loadtxt(path, delimiter=",", skiprows=2)
+        table[:, header.index("time")] += epoch
+        with open(path, "w") as handle:
+            handle.write(lines[1] + "\n")
+            np.savetxt(handle, table, delimiter=",", fmt="%.17g")
+    for resample in (False, True):
+        back = rig.read_rig(rig_dir, resample=resample)
+        bound = 1e-4 if resample else 1e-12
+        for method in fc.METHODS:
+            got = fc.forecast(back, vehicle, method).channels
+            want = fc.forecast(plain, vehicle, method).channels
+            for name, values in want.items():
+                peak = np.max(np.abs(values))
+                np.testing.assert_allclose(got[name], values, rtol=0, atol=bound * peak)
+        assert back.metadata["time_origin"] == epoch
+        assert back.time[0] == 0.0
+        np.testing.assert_allclose(back.time, plain.time, rtol=0, atol=1e-9)
+
+
 def test_lengths_must_match(rig_dir):
     path = rig_dir / "rear_right.csv"
     path.write_text("\n".join(path.read_text().splitlines()[:-3]) + "\n")

@@ -230,7 +230,11 @@ def seat_response(
 
     s = vehicle.seat
     system = signal.TransferFunction([s.damping, s.stiffness], [s.mass, s.damping, s.stiffness])
-    _, out, _ = signal.lsim(system, base_acc, time, interp=True)
+    # lsim wants equal steps to round-off: rebuilt from the step, not the clock's times (at a
+    # Unix timestamp, 1.7e9 s, doubles hold a 5 ms step only to 2e-7 s).
+    n = len(time)
+    uniform = np.arange(n) * ((float(time[-1]) - float(time[0])) / (n - 1))
+    _, out, _ = signal.lsim(system, base_acc, uniform, interp=True)
     return np.asarray(out, dtype=float)
 
 

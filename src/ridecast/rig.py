@@ -30,7 +30,8 @@ surrounding spaces)::
 
     time,road,sprung_acc,unsprung_acc,travel[,suspension_force]
 
-- ``time``: strictly increasing sample times. [s]
+- ``time``: strictly increasing sample times, from any origin (a clock's, e.g. a Unix
+  timestamp); read back counted from the first sample. [s]
 - ``road``: the shaker (road) displacement under the tyre, z up. [m]
 - ``sprung_acc``, ``unsprung_acc``: vertical accelerations of the sprung and unsprung masses,
   z up, dynamic (gravity removed). [m/s^2 or g as declared; 1 g = 9.80665 m/s^2]
@@ -153,7 +154,8 @@ class RigRecords:
 
     Attributes
     ----------
-    time : sample times, uniform, shape (n_t,). [s]
+    time : sample times, uniform, shape (n_t,); from :func:`read_rig` counted from the first
+        sample (the files' own time of that sample is ``metadata["time_origin"]``). [s]
     corners : corner name -> :class:`CornerRecord`, all four (CORNERS order).
     speed : road speed the shaker input stands for, None if unknown. [m/s]
     description : free text.
@@ -279,7 +281,8 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
     Returns
     -------
     RigRecords
-        In SI units.
+        In SI units; ``time`` from the first sample (the files' time of it in
+        ``metadata["time_origin"]``).
 
     Raises
     ------
@@ -332,7 +335,7 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
             parsed[corner] = (settings, columns)
     if problems:
         raise InputError(_limit(problems))
-    time = _common_time_base(parsed, declared_rate, resample, problems)
+    origin, time = _common_time_base(parsed, declared_rate, resample, problems)
     if problems:
         raise InputError(_limit(problems))
     corners = {}
@@ -340,7 +343,8 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
         settings, columns = parsed[corner]
         if resample:
             columns = {
-                name: np.interp(time, columns["time"], values) for name, values in columns.items()
+                name: np.interp(time, columns["time"] - origin, values)
+                for name, values in columns.items()
             }
         corners[corner] = CornerRecord(
             corner=corner,
@@ -362,7 +366,7 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
         speed=speed,
         description=meta.get("description", ""),
         vehicle=meta.get("vehicle", ""),
-        metadata={"directory": str(directory), "resampled": resample},
+        metadata={"directory": str(directory), "resampled": resample, "time_origin": origin},
     )
 
 
@@ -550,8 +554,13 @@ def _common_time_base(
     declared_rate: float | None,
     resample: bool,
     problems: list[str],
-) -> NDArray[np.float64]:
-    """One uniform time base for the four corners (checked, or made by resampling)."""
+) -> tuple[float, NDArray[np.float64]]:
+    """One uniform time base for the four corners (checked, or made by resampling): the
+    files' time of its first sample [s] and the sample times from there, ``arange(n) * dt``.
+
+    Relative, not the files' own times: a clock's absolute time (a Unix timestamp, 1.7e9 s)
+    holds a 5 ms step only to 2e-7 s (the spacing of doubles there), too unevenly for
+    ``scipy.signal.lsim``, and costs the splines of the rates and integrals digits."""
     for _, columns in parsed.values():
         columns.pop("_lines", None)
     if resample:
@@ -568,11 +577,11 @@ def _common_time_base(
                 "resample: the four corners' time spans do not overlap "
                 f"(latest start {start:g} s, earliest end {stop:g} s)"
             )
-            return np.zeros(0)
+            return start, np.zeros(0)
         n = math.floor((stop - start) * rate * (1 + 1e-9)) + 1
         if n < 2:
             problems.append(f"resample: the common span {stop - start:g} s holds < 2 samples")
-        return start + np.arange(n) / rate
+        return start, np.arange(n) / rate
     uniform = []
     for corner in CORNERS:
         time = parsed[corner][1]["time"]
@@ -598,7 +607,7 @@ def _common_time_base(
             )
         uniform.append(corner)
     if not uniform:
-        return parsed[CORNERS[0]][1]["time"]
+        return 0.0, parsed[CORNERS[0]][1]["time"]
     reference_corner = _reference_corner({c: parsed[c][1]["time"].size for c in uniform})
     reference = parsed[reference_corner][1]["time"]
     for corner in uniform:
@@ -620,11 +629,11 @@ def _common_time_base(
                 "corners must share one time base (or use resample)"
             )
     if problems:
-        return reference
+        return 0.0, reference
     n = reference.size
     # Uniform grid from the first sample and the mean step (removes CSV rounding).
     step = (reference[-1] - reference[0]) / (n - 1)
-    return reference[0] + np.arange(n) * step
+    return float(reference[0]), np.arange(n) * step
 
 
 # --------------------------------------------------------------------------------------------
