@@ -271,6 +271,39 @@ def test_suspension_fit_is_not_biased_by_noise_on_the_travel(paper_car_case):
     assert errors["heave_acc"]["relative_rms_error"] < 0.03
 
 
+def test_suspension_fit_needs_two_body_mode_periods(paper_car_case):
+    # 3 samples (0.01 s) gave springs 7-29 times off and a printed forecast, 4 samples an error
+    # blaming the sign conventions. The fit needs SUSPENSION_FIT_MIN_DURATION = 2 s (two
+    # periods of a 1 Hz body mode); exactly 2 s (401 samples at 200 Hz) is taken, and
+    # noise-free identifies k and c to 1e-3 (measured 3e-5 and 1e-4, as over 6 s).
+    vehicle, records, _ = paper_car_case
+    record = records.corners["front_left"]
+    spec = vehicle.corners["front_left"]
+    for n in (3, 4, 400):
+        with pytest.raises(InputError, match=r"too short to identify the suspension.* 2 s"):
+            fc.identify_corner(records.time[:n], record.travel[:n], record.force()[:n])
+    fit = fc.identify_corner(records.time[:401], record.travel[:401], record.force()[:401])
+    assert fit["spring_stiffness"] == pytest.approx(spec.spring_stiffness, rel=1e-3)
+    assert fit["damping"] == pytest.approx(spec.damping, rel=1e-3)
+    short = dataclasses.replace(
+        records,
+        time=records.time[:3],
+        corners={
+            c: dataclasses.replace(
+                r,
+                road=r.road[:3],
+                sprung_acc=r.sprung_acc[:3],
+                unsprung_acc=r.unsprung_acc[:3],
+                travel=r.travel[:3],
+                suspension_force=r.suspension_force[:3],
+            )
+            for c, r in records.corners.items()
+        },
+    )
+    with pytest.raises(InputError, match=r"0\.01 s \(3 samples\) is too short"):
+        fc.forecast(short, vehicle, "assembly")
+
+
 def test_suspension_fit_warns_when_the_linear_model_does_not_fit(paper_car_case):
     # A bilinear damper, 3 times stiffer in rebound (extension) than in compression with the
     # same mean rate (rear left), is not F = -k s - c s': the linear fit leaves 20 % of the force

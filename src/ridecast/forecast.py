@@ -522,6 +522,13 @@ def _forecast_channels(outputs: dict[str, NDArray[np.float64]]) -> dict[str, NDA
 #: most 0.3 x the sample rate.
 SUSPENSION_FIT_BAND = (0.5, 20.0)
 
+#: Shortest record the suspension fit takes [s]: two periods of a 1 Hz body mode (the lowest
+#: of cars), one of the fit band's lower edge. On the paper's car with 5 % noise on every
+#: channel the identified k scatters by 0.7 % (1 sd) over 2 s, 1.3 % over 1 s, 6 % over 0.5 s;
+#: a few samples give nonsense (3: springs 7-29 times off). The tyre fit needs 3.33 s
+#: (:data:`TIRE_FIT_CYCLES`); between the two the tyre comes from the vehicle file.
+SUSPENSION_FIT_MIN_DURATION = 2.0
+
 #: Relative RMS residual of the suspension fit (in its band) above which the forecast warns
 #: that the corner is not the linear spring-damper the assembly takes it for. On the paper's
 #: car a passive linear corner leaves 1e-4 noise-free and 0.06-0.10 with 5 % noise on every
@@ -572,6 +579,13 @@ def identify_corner(
     5 % noise on every channel, c 0.4 % low on average over noise seeds (without the band: 18 %
     low, 1427 for 1800 N s/m on the front left).
     """
+    duration = float(time[-1] - time[0])
+    if duration < SUSPENSION_FIT_MIN_DURATION * (1 - 1e-9):
+        raise InputError(
+            f"rig record: {duration:.3g} s ({len(time)} samples) is too short to identify the "
+            f"suspension: it needs {SUSPENSION_FIT_MIN_DURATION:g} s, two periods of the body "
+            "mode of a car (about 1 Hz), for the spring to be told from the damper"
+        )
     sections, high = _band_pass(time, SUSPENSION_FIT_BAND)
     if sections is None:
         raise InputError(
