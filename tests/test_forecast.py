@@ -559,6 +559,24 @@ def test_consistency_warnings(paper_car_case):
     ]
 
 
+def test_consistency_warnings_on_a_rig_sampled_too_coarsely_for_its_speed(paper_car_case):
+    # A 50 Hz rig at 20 m/s (0.4 m of road per step; ridecast rig refuses dt > 0.00883 s):
+    # the forecast and its --error reference share the aliased road columns, so --error
+    # reported 1.9 % heave error where the truth was 26 %, silently. Same criterion as the
+    # rig's (one function, coarse_time_step); the 200 Hz rig (0.1 m per step) gets no warning.
+    vehicle, records, _ = paper_car_case
+    assert records.speed == 20.0
+    assert not any("too coarse" in w for w in fc.consistency_warnings(records, vehicle))
+    inputs = road_wheel_inputs(vehicle, 20.0, 6.0, dt=0.02, road="iso8608:C", seed=2)
+    coarse = rig.virtual_rig_from_inputs(vehicle, inputs)
+    warned = [w for w in fc.consistency_warnings(coarse, vehicle) if "too coarse" in w]
+    assert len(warned) == 1 and "0.00883 s" in warned[0], warned
+    from ridecast.road.wheels import coarse_time_step
+
+    assert coarse_time_step(0.02, 20.0) in warned[0]
+    assert coarse_time_step(0.0088, 20.0) is None
+
+
 def test_consistency_warnings_on_the_suspension_force(paper_car_case):
     # A freely guided sprung mass: F_s = m_s a_s. A flipped sign, or a force 20 % off
     # (friction, wrong units), is named; the noisy rig (2 % on each, 3 % apart) is not.

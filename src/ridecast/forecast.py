@@ -304,6 +304,10 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
     """What in the rig records does not fit the vehicle the forecast is for (empty: fine).
 
     - ``rig.toml`` names another vehicle;
+    - the rig's sample interval is too coarse for its speed (``rig.toml`` speed), by the
+      check of ``ridecast rig`` (:func:`ridecast.road.wheels.coarse_time_step`): the road
+      columns skip road between samples, and a forecast error against a reference on the same
+      columns does not see it (a 50 Hz rig at 20 m/s: 1.9 % heave error for a true 26 %);
     - a rig sprung mass differs from the vehicle's equivalent corner mass (Wu 2020, Eqs.
       25-28, the lever rule) by more than :data:`MASS_MISMATCH_TOLERANCE`: the rig did not
       test this vehicle's corners, and the forecast mixes two cars (the ``forces`` method,
@@ -319,11 +323,20 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
       or are anti-correlated, a flipped travel sign.
     """
     from ridecast.models import corner_masses
+    from ridecast.road.wheels import coarse_time_step, largest_time_step
 
     warnings = []
     if records.vehicle and records.vehicle != vehicle.name:
         warnings.append(
             f"rig.toml names vehicle {records.vehicle!r}; the forecast is for {vehicle.name!r}"
+        )
+    coarse = None if records.speed is None else coarse_time_step(records.dt, records.speed)
+    if coarse is not None:
+        warnings.append(
+            f"the rig's sample interval {records.dt:.4g} s is too coarse for its speed: {coarse} "
+            f"(ridecast rig refuses dt > {largest_time_step(records.speed):.3g} s): the road "
+            "columns alias the road, and the --error reference, driven by the same columns, "
+            "does not see it"
         )
     expected = corner_masses(vehicle)
     mismatch = {

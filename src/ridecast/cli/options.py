@@ -123,18 +123,12 @@ def check_road_options(
     if not problems and args.dt >= args.duration:
         problems.append(f"--dt {args.dt!r}: must be smaller than --duration {args.duration!r}")
     if not problems:
-        from ridecast.road.generate import DEFAULT_BAND
+        from ridecast.road.wheels import coarse_time_step, largest_time_step
 
-        # At least two time samples on the shortest wavelength of the ISO 8608 band (0.35 m):
-        # coarser, the wheel inputs skip (alias) the road between samples. Measured on a
-        # class C road, quarter car: wheel acceleration RMS 3 % low at v dt = 0.16 m, 15 % at
-        # 0.4 m, 86 % at 1 m.
-        largest = 0.5 / DEFAULT_BAND[1] / args.speed
-        if args.dt > largest:
+        problem = coarse_time_step(args.dt, args.speed)
+        if problem is not None:
             problems.append(
-                f"--dt {args.dt!r}: at --speed {args.speed!r} the wheels move "
-                f"{args.speed * args.dt:.3g} m per step, more than half the shortest road "
-                f"wavelength ({1 / DEFAULT_BAND[1]:.3g} m); use --dt <= {largest:.3g} s"
+                f"--dt {args.dt!r}: {problem}; use --dt <= {largest_time_step(args.speed):.3g} s"
             )
     realizations = getattr(args, "realizations", 1)
     if realizations < 1:
