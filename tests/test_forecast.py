@@ -13,7 +13,7 @@ from ridecast import forecast as fc
 from ridecast import rig
 from ridecast.errors import InputError
 from ridecast.models import corner_masses
-from ridecast.road import iso8608_profile, road_wheel_inputs, wheel_inputs
+from ridecast.road import iso8608_profile, road_wheel_inputs, spline_rate, wheel_inputs
 from ridecast.vehicle import CORNERS, PAPER_CORNER_INDEX, load_vehicle
 
 
@@ -242,12 +242,86 @@ def test_assembly_with_noise_stays_close(paper_car_case):
     inputs = road_wheel_inputs(vehicle, 20.0, 6.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)
     noisy = rig.virtual_rig_from_inputs(vehicle, inputs, noise=0.02, seed=1)
     errors = fc.channel_errors(fc.forecast(noisy, vehicle, "assembly").channels, reference)
-    # 2 % white noise on travel is amplified by the differentiation for the damping fit;
-    # the least squares over 1200 samples keeps the forecast within a few percent: measured
-    # 4.0-4.3 % (heave) and 4.9-5.4 % (pitch) over noise seeds 0-5, so 7 % bounds it; a
-    # noise-free rig gives < 0.5 % (test_paper_car_methods_are_not_exact).
-    assert errors["heave_acc"]["relative_rms_error"] < 0.07
-    assert errors["pitch_acc"]["relative_rms_error"] < 0.07
+    # 2 % white noise on travel is amplified by the differentiation for the damping fit; the
+    # fit band (SUSPENSION_FIT_BAND) leaves most of it out: measured 0.25-0.52 % (heave) and
+    # 0.27-0.55 % (pitch) over noise seeds 0-5 (4.0-4.3 % and 4.9-5.4 % before the band), so
+    # 2 % bounds it; a noise-free rig gives < 0.5 % (test_paper_car_methods_are_not_exact).
+    assert errors["heave_acc"]["relative_rms_error"] < 0.02
+    assert errors["pitch_acc"]["relative_rms_error"] < 0.02
+
+
+def test_suspension_fit_is_not_biased_by_noise_on_the_travel(paper_car_case):
+    # Noise on the travel is noise on a regressor (its rate, differentiated, most of all):
+    # least squares is biased low (errors in variables). With 5 % noise on every channel the
+    # unfiltered fit gave c 18-21 % low and a 14.5 % heave error (the reviewer's rig, seed
+    # 2020, 10 s); in the fit band, over noise seeds 0-9 on this 6 s record, k errs by -0.7 to
+    # +0.5 %, c by -1.5 to +0.8 %, the heave forecast by 0.9-1.7 %, the fit's residual <= 0.08.
+    # Bounds: 2 % (k), 4 % (c), 3 % (heave), about twice the worst measured.
+    vehicle, _, reference = paper_car_case
+    inputs = road_wheel_inputs(vehicle, 20.0, 6.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)
+    noisy = rig.virtual_rig_from_inputs(vehicle, inputs, noise=0.05, seed=4)
+    result = fc.forecast(noisy, vehicle, "assembly")
+    for corner, fit in result.details["identified_corners"].items():
+        spec = vehicle.corners[corner]
+        assert fit["spring_stiffness"] == pytest.approx(spec.spring_stiffness, rel=0.02), corner
+        assert fit["damping"] == pytest.approx(spec.damping, rel=0.04), corner
+        assert fit["relative_rms_residual"] < fc.SUSPENSION_FIT_RESIDUAL
+    assert not any("unexplained" in w for w in result.details["warnings"])
+    errors = fc.channel_errors(result.channels, reference)
+    assert errors["heave_acc"]["relative_rms_error"] < 0.03
+
+
+def test_suspension_fit_needs_two_body_mode_periods(paper_car_case):
+    # 3 samples (0.01 s) gave springs 7-29 times off and a printed forecast, 4 samples an error
+    # blaming the sign conventions. The fit needs SUSPENSION_FIT_MIN_DURATION = 2 s (two
+    # periods of a 1 Hz body mode); exactly 2 s (401 samples at 200 Hz) is taken, and
+    # noise-free identifies k and c to 1e-3 (measured 3e-5 and 1e-4, as over 6 s).
+    vehicle, records, _ = paper_car_case
+    record = records.corners["front_left"]
+    spec = vehicle.corners["front_left"]
+    for n in (3, 4, 400):
+        with pytest.raises(InputError, match=r"too short to identify the suspension.* 2 s"):
+            fc.identify_corner(records.time[:n], record.travel[:n], record.force()[:n])
+    fit = fc.identify_corner(records.time[:401], record.travel[:401], record.force()[:401])
+    assert fit["spring_stiffness"] == pytest.approx(spec.spring_stiffness, rel=1e-3)
+    assert fit["damping"] == pytest.approx(spec.damping, rel=1e-3)
+    short = dataclasses.replace(
+        records,
+        time=records.time[:3],
+        corners={
+            c: dataclasses.replace(
+                r,
+                road=r.road[:3],
+                sprung_acc=r.sprung_acc[:3],
+                unsprung_acc=r.unsprung_acc[:3],
+                travel=r.travel[:3],
+                suspension_force=r.suspension_force[:3],
+            )
+            for c, r in records.corners.items()
+        },
+    )
+    with pytest.raises(InputError, match=r"0\.01 s \(3 samples\) is too short"):
+        fc.forecast(short, vehicle, "assembly")
+
+
+def test_suspension_fit_warns_when_the_linear_model_does_not_fit(paper_car_case):
+    # A bilinear damper, 3 times stiffer in rebound (extension) than in compression with the
+    # same mean rate (rear left), is not F = -k s - c s': the linear fit leaves 20 % of the force
+    # unexplained (measured 0.199), above SUSPENSION_FIT_RESIDUAL (0.15); the noise-free
+    # linear corners leave 1e-4 (bound 1e-3).
+    vehicle, records, _ = paper_car_case
+    corners = dict(records.corners)
+    record = corners["rear_left"]
+    c = vehicle.corners["rear_left"].damping
+    rate = spline_rate(records.time, record.travel)
+    bilinear = record.force() + c * rate - c * np.where(rate > 0, 1.5, 0.5) * rate
+    corners["rear_left"] = dataclasses.replace(record, suspension_force=bilinear)
+    result = fc.forecast(dataclasses.replace(records, corners=corners), vehicle, "assembly")
+    fits = result.details["identified_corners"]
+    assert fits["rear_left"]["relative_rms_residual"] > fc.SUSPENSION_FIT_RESIDUAL
+    assert fits["front_left"]["relative_rms_residual"] < 1e-3
+    warned = [w for w in result.details["warnings"] if "unexplained" in w]
+    assert len(warned) == 1 and warned[0].startswith("rear_left"), warned
 
 
 def test_paper_car_methods_are_not_exact(paper_car_case):
@@ -492,6 +566,24 @@ def test_consistency_warnings(paper_car_case):
     assert fc.consistency_warnings(records, renamed) == [
         "rig.toml names vehicle 'wu2020'; the forecast is for 'wu2020-copy'"
     ]
+
+
+def test_consistency_warnings_on_a_rig_sampled_too_coarsely_for_its_speed(paper_car_case):
+    # A 50 Hz rig at 20 m/s (0.4 m of road per step; ridecast rig refuses dt > 0.00883 s):
+    # the forecast and its --error reference share the aliased road columns, so --error
+    # reported 1.9 % heave error where the truth was 26 %, silently. Same criterion as the
+    # rig's (one function, coarse_time_step); the 200 Hz rig (0.1 m per step) gets no warning.
+    vehicle, records, _ = paper_car_case
+    assert records.speed == 20.0
+    assert not any("too coarse" in w for w in fc.consistency_warnings(records, vehicle))
+    inputs = road_wheel_inputs(vehicle, 20.0, 6.0, dt=0.02, road="iso8608:C", seed=2)
+    coarse = rig.virtual_rig_from_inputs(vehicle, inputs)
+    warned = [w for w in fc.consistency_warnings(coarse, vehicle) if "too coarse" in w]
+    assert len(warned) == 1 and "0.00883 s" in warned[0], warned
+    from ridecast.road.wheels import coarse_time_step
+
+    assert coarse_time_step(0.02, 20.0) in warned[0]
+    assert coarse_time_step(0.0088, 20.0) is None
 
 
 def test_consistency_warnings_on_the_suspension_force(paper_car_case):
