@@ -640,3 +640,18 @@ def test_consistency_warnings_on_the_units_of_travel(paper_car_case):
     assert warnings[1].startswith("rear_left: the travel is 9.8")
     assert warnings[2].startswith("rear_right: the travel is anti-correlated")
     assert fc.consistency_warnings(records, vehicle) == []
+
+
+def test_forecast_takes_the_vehicle_rig_toml_names(paper_car_case):
+    # Without --vehicle the forecast was for wu2020 whatever rig.toml said: a rig of mpe2023
+    # came out 74-84 % off with exit status 0. Now the preset it names; a name that is no
+    # preset (a vehicle file's) asks for --vehicle rather than guess.
+    import dataclasses
+
+    from ridecast.cli.forecast import default_vehicle
+
+    _, records, _ = paper_car_case
+    assert default_vehicle(dataclasses.replace(records, vehicle="mpe2023")) == "mpe2023"
+    assert default_vehicle(dataclasses.replace(records, vehicle="")) == "wu2020"
+    with pytest.raises(InputError, match="give its file with --vehicle"):
+        default_vehicle(dataclasses.replace(records, vehicle="prototype 7"))

@@ -24,7 +24,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description=DESCRIPTION,
     )
     p.add_argument("directory", metavar="DIR", help="rig directory")
-    p.add_argument("--vehicle", default="wu2020", help="preset name or TOML file (default wu2020)")
+    p.add_argument(
+        "--vehicle",
+        help="preset name or TOML file (default: the preset rig.toml names, else wu2020)",
+    )
     p.add_argument("--method", choices=METHODS, default="paper", help="default paper")
     p.add_argument(
         "--controller",
@@ -43,6 +46,22 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--out", metavar="CSV", help="write the forecast channels to this CSV")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(func=run)
+
+
+def default_vehicle(records) -> str:
+    """The vehicle of a forecast without ``--vehicle``: the preset ``rig.toml`` names, wu2020
+    if it names none; a name that is no preset (a vehicle file's) is an error asking for it."""
+    from ridecast.errors import InputError
+    from ridecast.vehicle import preset_names
+
+    if not records.vehicle:
+        return "wu2020"
+    if records.vehicle in preset_names():
+        return records.vehicle
+    raise InputError(
+        f"rig.toml names vehicle {records.vehicle!r}, which is no preset "
+        f"({', '.join(preset_names())}): give its file with --vehicle"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -64,8 +83,10 @@ def run(args: argparse.Namespace) -> int:
                 f"--out {args.out}: would overwrite a file of the rig directory "
                 f"{args.directory} (its records); write the forecast elsewhere"
             )
-    vehicle = load_vehicle(args.vehicle, "forecast")
     records = read_rig(args.directory, resample=args.resample)
+    vehicle = load_vehicle(
+        default_vehicle(records) if args.vehicle is None else args.vehicle, "forecast"
+    )
     controller = None
     if args.controller:
         from ridecast.control import parse_controller
