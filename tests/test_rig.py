@@ -357,6 +357,17 @@ def test_cli_writes_a_readable_directory(tmp_path, capsys):
     with pytest.raises(SystemExit) as error:  # no road: argparse's own error, exit 2
         parser.parse_args(["rig", "--out", str(out)])
     assert error.value.code == 2
+    # The virtual rig writes over its own directory, never over one it did not write (a
+    # measured rig's records were replaced without a word).
+    again = ["rig", "--road", "iso8608:C", "--seed", "2", "--duration", "2", "--out", str(out)]
+    args = parser.parse_args(again)
+    assert args.func(args) == 0
+    meta = out / "rig.toml"
+    meta.write_text(meta.read_text().replace("virtual rig:", "shaker test 12 March:"))
+    before = (out / "front_left.csv").read_bytes()
+    with pytest.raises(InputError, match="the virtual rig did not write"):
+        args.func(args)
+    assert (out / "front_left.csv").read_bytes() == before
     shutil.rmtree(out)
 
 
