@@ -142,30 +142,30 @@ def figure_lateral_yaw(study: Any, path: Path) -> None:
 
 
 def figure_forecast(study: Any, path: Path, configuration: str = "passive") -> None:
+    """Heave, pitch and roll: each forecast with the direct simulation drawn on top (left),
+    and each forecast's error, forecast minus direct (right), over 2 s mid-run."""
     plt = _pyplot()
     time = study.inputs.time
-    window = (time >= time[-1] / 2) & (time <= time[-1] / 2 + 3.0)
-    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
-    for ax, channel, unit in zip(axes, ("heave_acc", "pitch_acc"), ("m/s²", "rad/s²"), strict=True):
-        ax.plot(
-            time[window],
-            study.full[configuration][channel][window],
-            color="k",
-            lw=1.6,
-            label="direct full-car simulation",
-        )
+    window = (time >= time[-1] / 2) & (time <= time[-1] / 2 + 2.0)
+    channels = (("heave_acc", "m/s²"), ("pitch_acc", "rad/s²"), ("roll_acc", "rad/s²"))
+    fig, axes = plt.subplots(3, 2, figsize=(12, 8), sharex=True)
+    for (ax, ax_error), (channel, unit) in zip(axes, channels, strict=True):
+        direct = study.full[configuration][channel][window]
         for method in ("paper", "naive", "forces", "assembly"):
-            result = study.forecasts[configuration][method]
+            forecast = study.forecasts[configuration][method].channels[channel][window]
             error = study.errors[configuration][method][channel]["relative_rms_error"]
-            ax.plot(
-                time[window],
-                result.channels[channel][window],
-                lw=0.9,
-                label=method if error is None else f"{method} ({100 * error:.1f} % RMS error)",
-            )
+            label = method if error is None else f"{method} ({100 * error:.1f} % RMS error)"
+            (line,) = ax.plot(time[window], forecast, lw=0.9, alpha=0.8, label=label)
+            ax_error.plot(time[window], forecast - direct, lw=0.9, color=line.get_color())
+        ax.plot(
+            time[window], direct, color="k", lw=1.2, zorder=5, label="direct full-car simulation"
+        )
         ax.set_ylabel(f"{channel} [{unit}]")
         ax.legend(fontsize=7, ncol=2)
-    axes[-1].set_xlabel("time [s]")
+        ax_error.set_ylabel(f"forecast - direct [{unit}]")
+        ax_error.axhline(0.0, color="k", lw=0.6)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
     fig.suptitle(f"Forecasts from the rig records vs the full car, {configuration}", fontsize=11)
     _save(fig, path)
 
@@ -179,7 +179,10 @@ FIGURES = {
     "heave_seat.png": ("Heave and seat acceleration (paper Fig. 5)", figure_heave_seat),
     "pitch_roll.png": ("Pitch and roll acceleration (paper Fig. 6)", figure_pitch_roll),
     "lateral_yaw.png": ("Lateral and yaw acceleration, 14-DOF car", figure_lateral_yaw),
-    "forecast.png": ("Forecasts vs the direct full-car simulation", figure_forecast),
+    "forecast.png": (
+        "Forecasts vs the direct full-car simulation, and their errors",
+        figure_forecast,
+    ),
 }
 
 
