@@ -219,6 +219,22 @@ def test_non_uniform_time_and_resample(rig_dir):
     np.testing.assert_allclose(np.diff(back.time), 0.005, rtol=1e-9)
 
 
+def test_resample_refuses_gaps_and_down_sampling(rig_dir):
+    # resample is for jittery clocks: it linearly interpolated across 10 missing samples
+    # (a 55 ms gap over wheel-hop content) and down to a lower declared rate without an
+    # anti-aliasing filter, silently. Both are errors now.
+    path = rig_dir / "front_left.csv"
+    lines = path.read_text().splitlines()
+    path.write_text("\n".join(lines[:30] + lines[40:]) + "\n")
+    with pytest.raises(InputError, match=r"front_left.csv, column time: a gap of 0.055 s"):
+        rig.read_rig(rig_dir, resample=True)
+    path.write_text("\n".join(lines) + "\n")
+    meta = rig_dir / "rig.toml"
+    meta.write_text(meta.read_text().replace("sample_rate = 200", "sample_rate = 100"))
+    with pytest.raises(InputError, match="above rig.toml sample_rate = 100 Hz"):
+        rig.read_rig(rig_dir, resample=True)
+
+
 def test_clock_timestamps_are_read_from_the_first_sample(rig_dir, vehicle):
     # A logger's Unix time (1.7e9 s) written in full: doubles hold the 5 ms step there only to
     # 2.4e-7 s, which scipy.signal.lsim refused ("Time steps are not equally spaced", a

@@ -549,6 +549,15 @@ def _reference_corner(sizes: dict[str, int]) -> str:
     return max(sizes, key=lambda corner: counts.count(sizes[corner]))
 
 
+#: Largest step, in steps of the resampled rate, that ``resample`` interpolates across
+#: (a jittery logger's steps stay well below; a gap of missing samples does not).
+RESAMPLE_GAP = 2.0
+
+#: ``resample`` to a rate this much (relative) below the files' own is refused: linear
+#: interpolation is no anti-aliasing filter.
+RESAMPLE_RATE_TOLERANCE = 0.05
+
+
 def _common_time_base(
     parsed: dict[str, tuple[dict[str, Any], dict[str, NDArray[np.float64]]]],
     declared_rate: float | None,
@@ -578,6 +587,23 @@ def _common_time_base(
                 f"(latest start {start:g} s, earliest end {stop:g} s)"
             )
             return start, np.zeros(0)
+        for settings, columns in parsed.values():
+            steps = np.diff(columns["time"])
+            if steps.size and steps.max() > RESAMPLE_GAP / rate:
+                index = int(np.argmax(steps))
+                problems.append(
+                    f"{settings['file']}, column time: a gap of {steps[index]:.6g} s after "
+                    f"t = {columns['time'][index]:.6g} s, more than {RESAMPLE_GAP:g} steps at "
+                    f"{rate:g} Hz: resampling would invent the data across it (cut the record "
+                    "there)"
+                )
+            file_rate = 1.0 / float(np.median(steps)) if steps.size else rate
+            if file_rate > (1.0 + RESAMPLE_RATE_TOLERANCE) * rate:
+                problems.append(
+                    f"{settings['file']}, column time: sampled at {file_rate:.6g} Hz, above "
+                    f"rig.toml sample_rate = {rate:g} Hz: resampling down without an "
+                    "anti-aliasing filter would alias the wheel hop (declare the files' rate)"
+                )
         n = math.floor((stop - start) * rate * (1 + 1e-9)) + 1
         if n < 2:
             problems.append(f"resample: the common span {stop - start:g} s holds < 2 samples")
