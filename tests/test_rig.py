@@ -231,7 +231,7 @@ def test_resample_refuses_gaps_and_down_sampling(rig_dir):
     path.write_text("\n".join(lines) + "\n")
     meta = rig_dir / "rig.toml"
     meta.write_text(meta.read_text().replace("sample_rate = 200", "sample_rate = 100"))
-    with pytest.raises(InputError, match="above rig.toml sample_rate = 100 Hz"):
+    with pytest.raises(InputError, match=r"above rig\.toml sample_rate = 100 Hz"):
         rig.read_rig(rig_dir, resample=True)
 
 
