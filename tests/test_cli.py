@@ -84,9 +84,9 @@ def test_unknown_option_shows_the_sub_command_usage(capsys):
 
 
 def test_memory_check_counts_what_each_command_holds(monkeypatch):
-    # 1 GB available, 10 s at 1 kHz, 150 MB base: simulate holds ~58 arrays of 10 001
-    # doubles per realisation (up to 183 realisations fit), compare with its five laws ~100
-    # (106 fit).
+    # 1 GB available, 10 s at 1 kHz, 250 MB base: simulate holds ~58 arrays of 10 001
+    # doubles per realisation (up to 161 realisations fit), compare with its five laws ~100
+    # (93 fit).
     from ridecast.cli import compare, options
 
     monkeypatch.setattr(options, "_available_memory", lambda: 1e9)

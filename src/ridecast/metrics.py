@@ -26,9 +26,10 @@ is the bilinear frequency warping of the roll-off above the transition); it fall
 (0.35 % at 2 kHz). Nearer the Nyquist frequency the warping grows (at 256 Hz, -25 % at
 80 Hz), so below :data:`FILTER_RATE_FACTOR` times the weighting's highest filter frequency
 (500 Hz for Wk, Wd, We, Wc) the metric functions' default ``method="auto"`` applies the
-analogue weighting exactly in the frequency domain instead (``method="fft"``, a causal
+analogue weighting exactly in the frequency domain instead (``method="fft"``, a linear
 convolution through zero padding, so both routes weight a record the same way but for the
-warping); a 200 Hz rig record is weighted that way.
+warping and, near the Nyquist frequency, the cut-off weighting's two-sided tail); a 200 Hz
+rig record is weighted that way.
 
 References
 ----------
@@ -61,6 +62,7 @@ __all__ = [
     "FILTER_RATE_FACTOR",
     "HEALTH_SEAT_MULTIPLIERS",
     "SETTLING_CYCLES",
+    "VIBRATION_FREE",
     "WEIGHTINGS",
     "WeightingMethod",
     "WeightingParameters",
@@ -236,9 +238,15 @@ def _highest_filter_frequency(name: str) -> float:
 
 
 #: The FFT route pads each record with this many periods of the weighting's lowest filter
-#: frequency (f1: 25 s for Wk at 0.4 Hz), over which its impulse response decays to below
-#: 1e-12 of its peak (slowest pole: decay rate 2 pi f1 / (2 Q1), Q1 = 1/sqrt2).
+#: frequency (f1: 25 s for Wk at 0.4 Hz), over which the analogue impulse response decays to
+#: below 1e-12 of its peak (slowest pole: decay rate 2 pi f1 / (2 Q1), Q1 = 1/sqrt2). The
+#: weighting sampled up to the Nyquist frequency, where it is not zero (Wk at 100 Hz: 0.09,
+#: Wj: 0.71), has a slowly decaying two-sided tail as well: 200 cycles instead of 10 move a
+#: 200 Hz record's weighted signal by 4e-6 of its peak for Wk, 2e-4 for Wj.
 SETTLING_CYCLES = 10.0
+
+#: Samples (rows x padded length) the FFT route transforms at once (16 MB a real array).
+FFT_CHUNK_SAMPLES = 2**21
 
 
 def _lowest_filter_frequency(name: str) -> float:
@@ -407,8 +415,10 @@ def weight_signal(
         acceleration record of zero mean starts from rest.
         ``"fft"``: the exact analogue weighting applied in the frequency domain to the record
         zero-padded by :data:`SETTLING_CYCLES` periods of the weighting's lowest filter
-        frequency, which makes it a causal convolution started, like the filter, at rest in
-        the record's mean (the two routes then differ only by the filter's bilinear warping).
+        frequency: a linear convolution, not a circular one, started like the filter at rest
+        in the record's mean. For content well below the Nyquist frequency it is causal and
+        the two routes differ by the filter's bilinear warping only; the weighting cut off at
+        Nyquist, where it is not zero, spreads a step's content a few samples either way.
         ``"auto"`` (default): the filter if ``fs`` is at least :data:`FILTER_RATE_FACTOR`
         times the weighting's highest filter frequency (500 Hz for Wk), else the FFT.
 
@@ -445,9 +455,17 @@ def weight_signal(
         # step from the record's end back to its start is weighted as if it were signal.
         padded = n + math.ceil(SETTLING_CYCLES * fs / _lowest_filter_frequency(weighting))
         n_fft = scipy.fft.next_fast_len(padded, real=True)
-        spectrum = scipy.fft.rfft(x - np.mean(x, axis=-1, keepdims=True), n=n_fft, axis=-1)
-        spectrum *= frequency_weighting(weighting, scipy.fft.rfftfreq(n_fft, d=1.0 / fs))
-        return scipy.fft.irfft(spectrum, n=n_fft, axis=-1)[..., :n]
+        response = frequency_weighting(weighting, scipy.fft.rfftfreq(n_fft, d=1.0 / fs))
+        rows = x.reshape(-1, n)
+        out = np.empty_like(rows)
+        # Rows a few at a time: the padding (25 s for Wk) may be many times a short record.
+        chunk = max(1, FFT_CHUNK_SAMPLES // n_fft)
+        for r0 in range(0, rows.shape[0], chunk):
+            part = rows[r0 : r0 + chunk]
+            spectrum = scipy.fft.rfft(part - part.mean(axis=-1, keepdims=True), n=n_fft, axis=-1)
+            spectrum *= response
+            out[r0 : r0 + chunk] = scipy.fft.irfft(spectrum, n=n_fft, axis=-1)[:, :n]
+        return out.reshape(x.shape)
     raise InputError(f"method: must be 'auto', 'filter' or 'fft', got {method!r}")
 
 

@@ -168,8 +168,10 @@ def check_road_options(
 #: 515 MB for 100 realisations, 1337 MB for 300, so 52.6 arrays each), with 10 % margin.
 ARRAYS_PER_REALIZATION = 58
 
-#: Memory a run holds whatever its size [bytes] (the same measurement: 94 MB), with margin.
-BASE_MEMORY = 150e6
+#: Memory a run holds whatever its size [bytes]: 94 MB in the same measurement; 190 MB for
+#: short records at 200 Hz, whose comfort metrics take the padded FFT route a chunk of rows
+#: at a time (full8, 4000 realisations x 1 s: peak 563 MB against 373 MB of arrays).
+BASE_MEMORY = 250e6
 
 
 def _available_memory() -> float | None:
