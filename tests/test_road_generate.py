@@ -174,18 +174,18 @@ def test_batch_equals_one_realisation_after_another(method):
     "method, correlation, expected",
     [
         ("harmonic", "isotropic", (0.04686887236042605, 0.016753366085748882,
-                                   -0.0051299519802997726, -0.002530971913223175)),
+                                   0.0024678524222208095, -0.00211549646898674)),
         ("harmonic", "full", (0.012431438509591369, 0.0049922706877113966,
-                              -0.0051299519802997726, -0.0025571053379633015)),
+                              -0.008033046588946357, -0.0008150092660774568)),
         ("harmonic", "independent", (0.04686887236042605, -0.005720433373246291,
-                                     -0.0051299519802997726, -5.941432119835748e-06)),
+                                     0.0024678524222208095, -0.005620334616058948)),
         ("filter", "independent", (-0.0014347037179731651, 0.01717965355190896,
-                                   0.0002589736409844924, -0.004983408493707985)),
+                                   0.00416074116363172, 0.005242765908171772)),
     ],
 )  # fmt: skip
 def test_same_seed_gives_the_same_road_as_before(method, correlation, expected):
     # Reproducibility across versions: heights recorded for seed 11 since the lateral tracks
-    # draw from their own spawned streams (2026-12-16; any change of the random-number order,
+    # draw from generators seeded by the vertical one's state (2026-12-16; any change of the random-number order,
     # e.g. right before left, changes them completely); 1e-12 relative allows for other
     # platforms' FFT and libm rounding.
     road = iso8608_profiles(
@@ -212,6 +212,22 @@ def test_lateral_tracks_leave_the_vertical_tracks_of_the_seed(method):
     )
     np.testing.assert_array_equal(plain.left, with_lateral.left)
     np.testing.assert_array_equal(plain.right, with_lateral.right)
+
+    # The lateral streams follow the generator's state, for any Generator: a jumped one
+    # (numpy's recipe for parallel streams, whose SeedSequence is fresh entropy) gives the
+    # same road twice; a part-used one another road than a fresh one.
+    def jumped():
+        return np.random.Generator(np.random.PCG64(7).jumped())
+
+    options = dict(realizations=3, method=method, lateral_class="A")
+    first = iso8608_profiles("C", 20.0, DX, seed=jumped(), **options)
+    second = iso8608_profiles("C", 20.0, DX, seed=jumped(), **options)
+    np.testing.assert_array_equal(first.left_lateral, second.left_lateral)
+    used = np.random.default_rng(5)
+    used.random(10)
+    other = iso8608_profiles("C", 20.0, DX, seed=used, **options)
+    fresh = iso8608_profiles("C", 20.0, DX, seed=5, **options)
+    assert not np.allclose(other.left_lateral, fresh.left_lateral)
 
 
 def test_lateral_tracks():

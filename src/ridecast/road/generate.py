@@ -50,8 +50,9 @@ so that G_rr = G_ll = G_d and the cross-spectrum is gamma G_d, gamma from
 
 Lateral tracks (the 14-DOF model's lateral input, Wu 2020 Section 3: "A-grade" lateral
 roughness) are generated the same way with their own class and independent phases, drawn
-from a stream spawned off the seed's (so a road with lateral tracks has the vertical tracks
-of the same seed's road without them); vertical and lateral tracks are mutually independent.
+from a generator seeded by the vertical one's state (so a road with lateral tracks has the
+vertical tracks of the same seed's road without them); vertical and lateral tracks are
+mutually independent.
 
 Default spatial band 0.011-2.83 cycles/m (wavelengths 91 m to 0.35 m): the eight octave bands
 of ISO 8608:2016 (centre frequencies 1/64 ... 2 cycles/m, band edges centre / sqrt(2) and
@@ -66,7 +67,7 @@ from __future__ import annotations
 import functools
 import math
 import os
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -108,10 +109,30 @@ Method = Literal["harmonic", "filter"]
 
 
 def _level_generators(rng: np.random.Generator, n_levels: int) -> list[np.random.Generator]:
-    """One realisation's generators, one per level: the vertical tracks draw from ``rng``,
-    a lateral level from a stream spawned off it (one spawn per realisation, in order), so
-    adding lateral tracks leaves every vertical track as it is without them."""
-    return [rng] + [rng.spawn(1)[0] for _ in range(n_levels - 1)]
+    """One realisation's generators, one per level: the vertical tracks draw from ``rng``;
+    each further (lateral) level from a generator seeded by ``rng``'s current state, which
+    it does not advance. So adding lateral tracks leaves every vertical track as it is
+    without them, the same state gives the same lateral tracks (for any Generator: made from
+    a seed, jumped, or part-used), and each realisation's lateral stream is another."""
+    if n_levels == 1:
+        return [rng]
+    words = _state_words(rng.bit_generator.state)
+    return [rng] + [
+        np.random.Generator(type(rng.bit_generator)(np.random.SeedSequence([*words, level])))
+        for level in range(1, n_levels)
+    ]
+
+
+def _state_words(state: Any) -> list[int]:
+    """The non-negative integers of a bit generator's state dict, in order (the entropy of a
+    SeedSequence)."""
+    if isinstance(state, dict):
+        return [word for key in sorted(state) for word in _state_words(state[key])]
+    if isinstance(state, np.ndarray):
+        return [int(word) for word in state.ravel().astype(np.uint64)]
+    if isinstance(state, bool | str) or not isinstance(state, int | np.integer):
+        return []
+    return [int(state) % 2**128]
 
 
 def random_generator(seed: int | np.random.Generator | None) -> np.random.Generator:
