@@ -642,16 +642,43 @@ def test_consistency_warnings_on_the_units_of_travel(paper_car_case):
     assert fc.consistency_warnings(records, vehicle) == []
 
 
-def test_forecast_takes_the_vehicle_rig_toml_names(paper_car_case):
+def test_forecast_takes_the_vehicle_rig_toml_names(paper_car_case, tmp_path):
     # Without --vehicle the forecast was for wu2020 whatever rig.toml said: a rig of mpe2023
-    # came out 74-84 % off with exit status 0. Now the preset it names; a name that is no
-    # preset (a vehicle file's) asks for --vehicle rather than guess.
+    # came out 74-84 % off with exit status 0, and a rig of an edited copy of wu2020 (same
+    # name, other dampers) 37 % off. Now the vehicle rig.toml records, by its source; one
+    # that cannot be loaded as it was asks for --vehicle rather than guess.
     import dataclasses
 
     from ridecast.cli.forecast import default_vehicle
+    from ridecast.vehicle import load_vehicle
 
     _, records, _ = paper_car_case
-    assert default_vehicle(dataclasses.replace(records, vehicle="mpe2023")) == "mpe2023"
-    assert default_vehicle(dataclasses.replace(records, vehicle="")) == "wu2020"
-    with pytest.raises(InputError, match="give its file with --vehicle"):
-        default_vehicle(dataclasses.replace(records, vehicle="prototype 7"))
+
+    def named(vehicle, source=""):
+        return default_vehicle(dataclasses.replace(records, vehicle=vehicle, vehicle_source=source))
+
+    assert named("mpe2023", "preset mpe2023") == "mpe2023"
+    assert named("mpe2023") == "mpe2023"  # a rig.toml without vehicle_source
+    assert named("") == "wu2020"
+    edited = tmp_path / "edited.toml"
+    edited.write_text(load_vehicle("wu2020").to_toml())
+    assert named("wu2020", str(edited)) == str(edited)
+    for vehicle, source in (
+        ("wu2020", "preset wu2020, modified (corners)"),
+        ("wu2020", str(tmp_path / "gone.toml")),
+        ("prototype 7", ""),
+    ):
+        with pytest.raises(InputError, match="give it with --vehicle"):
+            named(vehicle, source)
+    # The virtual rig records its vehicle's source, and write_rig / read_rig keep it.
+    back = rig.read_rig(rig.write_rig(records, tmp_path / "rig"))
+    assert back.vehicle_source == records.vehicle_source == "preset wu2020"
+
+
+def test_a_changed_vehicle_says_so_in_its_source():
+    from ridecast.vehicle import load_vehicle
+
+    vehicle = load_vehicle("wu2020")
+    corners = {c: dataclasses.replace(s, damping=3000.0) for c, s in vehicle.corners.items()}
+    assert vehicle.replace(corners=corners).source == "preset wu2020, modified (corners)"
+    assert vehicle.replace(source="mine").source == "mine"

@@ -7,7 +7,8 @@ suspension model with two DOFs is usually set up in a laboratory"):
 ``rig.toml``::
 
     description = "free text"                 # optional
-    vehicle = "wu2020"                        # optional, information only
+    vehicle = "wu2020"                        # optional: the vehicle's name
+    vehicle_source = "preset wu2020"          # optional: its preset, or its file's path
     speed = 20.0                              # optional: road speed of the input [m/s]
     sample_rate = 200.0                       # optional [Hz]; if given, the files must match it
     [corners.front_left]                      # one table per corner, all four required
@@ -99,7 +100,7 @@ TIME_STEP_TOLERANCE = 1e-3
 #: At most this many problems are listed for one rig directory.
 MAX_REPORTED_PROBLEMS = 25
 
-_TOP_KEYS = ("description", "vehicle", "speed", "sample_rate", "corners")
+_TOP_KEYS = ("description", "vehicle", "vehicle_source", "speed", "sample_rate", "corners")
 _CORNER_KEYS = ("sprung_mass", "unsprung_mass", "file", "notes", "active", "units")
 
 
@@ -159,7 +160,10 @@ class RigRecords:
     corners : corner name -> :class:`CornerRecord`, all four (CORNERS order).
     speed : road speed the shaker input stands for, None if unknown. [m/s]
     description : free text.
-    vehicle : name of the vehicle the records belong to (information only).
+    vehicle : name of the vehicle the records belong to.
+    vehicle_source : where that vehicle came from (``Vehicle.source``: ``"preset <name>"``
+        or a file's absolute path), "" if unknown; ``ridecast forecast`` takes it without
+        ``--vehicle``.
     """
 
     time: NDArray[np.float64]
@@ -167,6 +171,7 @@ class RigRecords:
     speed: float | None = None
     description: str = ""
     vehicle: str = ""
+    vehicle_source: str = ""
     metadata: dict[str, Any] = field(default_factory=dict)
 
     @property
@@ -218,6 +223,8 @@ def write_rig(records: RigRecords, directory: str | Path) -> Path:
         lines.append(f"description = {_toml_string(records.description)}")
     if records.vehicle:
         lines.append(f"vehicle = {_toml_string(records.vehicle)}")
+    if records.vehicle_source:
+        lines.append(f"vehicle_source = {_toml_string(records.vehicle_source)}")
     if records.speed is not None:
         lines.append(f"speed = {float(records.speed)!r}  # m/s")
     lines.append(f"sample_rate = {float(records.sample_rate)!r}  # Hz")
@@ -308,7 +315,7 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
             problems.append(f"{where}: unknown key {key!r} (allowed: {', '.join(_TOP_KEYS)})")
     speed = _optional_positive(meta, "speed", where, problems)
     declared_rate = _optional_positive(meta, "sample_rate", where, problems)
-    for key in ("description", "vehicle"):
+    for key in ("description", "vehicle", "vehicle_source"):
         if key in meta and not isinstance(meta[key], str):
             problems.append(f"{where}: {key} = {meta[key]!r}: must be a string")
     corner_tables = meta.get("corners")
@@ -366,6 +373,7 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
         speed=speed,
         description=meta.get("description", ""),
         vehicle=meta.get("vehicle", ""),
+        vehicle_source=meta.get("vehicle_source", ""),
         metadata={"directory": str(directory), "resampled": resample, "time_origin": origin},
     )
 
@@ -1064,6 +1072,7 @@ def virtual_rig(
         speed=None if speed is None else float(speed),
         description=description,
         vehicle=vehicle.name,
+        vehicle_source=vehicle.source,
     )
     if extra_models is not None:
         return records, {prefix: runs[prefix] for prefix in extra}

@@ -182,7 +182,10 @@ class Vehicle:
         return x, y
 
     def replace(self, **changes: Any) -> Vehicle:
-        """A validated copy with some fields changed (``dataclasses.replace``)."""
+        """A validated copy with some fields changed (``dataclasses.replace``); its
+        ``source`` says so (``"preset wu2020, modified (corners)"``) unless given."""
+        if changes and "source" not in changes:
+            changes["source"] = f"{self.source or 'unknown'}, modified ({', '.join(changes)})"
         vehicle = dataclasses.replace(self, **changes)
         vehicle.validate()
         return vehicle

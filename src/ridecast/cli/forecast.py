@@ -26,7 +26,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("directory", metavar="DIR", help="rig directory")
     p.add_argument(
         "--vehicle",
-        help="preset name or TOML file (default: the preset rig.toml names, else wu2020)",
+        help="preset name or TOML file (default: the vehicle rig.toml records, else wu2020)",
     )
     p.add_argument("--method", choices=METHODS, default="paper", help="default paper")
     p.add_argument(
@@ -49,18 +49,27 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def default_vehicle(records) -> str:
-    """The vehicle of a forecast without ``--vehicle``: the preset ``rig.toml`` names, wu2020
-    if it names none; a name that is no preset (a vehicle file's) is an error asking for it."""
+    """The vehicle of a forecast without ``--vehicle``: the one ``rig.toml`` records (its
+    preset, or its file if that still exists), wu2020 if it records none; one it cannot
+    find (an edited vehicle, a file gone, a name that is no preset) is an error asking for
+    ``--vehicle``."""
+    from pathlib import Path
+
     from ridecast.errors import InputError
     from ridecast.vehicle import preset_names
 
-    if not records.vehicle:
+    source = records.vehicle_source
+    if source.startswith("preset ") and source[len("preset ") :] in preset_names():
+        return source[len("preset ") :]
+    if source and Path(source).is_file():
+        return source
+    if not source and records.vehicle in preset_names():
+        return records.vehicle  # a rig.toml from before vehicle_source, or hand-written
+    if not source and not records.vehicle:
         return "wu2020"
-    if records.vehicle in preset_names():
-        return records.vehicle
     raise InputError(
-        f"rig.toml names vehicle {records.vehicle!r}, which is no preset "
-        f"({', '.join(preset_names())}): give its file with --vehicle"
+        f"rig.toml: vehicle {records.vehicle!r} from {source or 'a file'!r}, which cannot be "
+        "loaded as it was: give it with --vehicle"
     )
 
 
