@@ -206,6 +206,14 @@ def left_right_coherence(
     return isotropic_coherence(spatial_frequency, track_width, waviness=waviness)
 
 
+def long_period_points(n_points: int, dx: float, lower: float) -> int | None:
+    """The synthesis period [samples] a profile of ``n_points`` at ``dx`` [m] needs beyond
+    its own length to hold :data:`MIN_BINS_BELOW_BAND` bins below the band's lower limit
+    ``lower`` [cycles/m], or None if its own length holds them."""
+    shortest = math.ceil(MIN_BINS_BELOW_BAND / (lower * dx))
+    return shortest if n_points < shortest else None
+
+
 def harmonic_grid(
     n_points: int, dx: float, band: tuple[float, float], gd0: float, waviness: float
 ) -> tuple[int, NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]]:
@@ -228,8 +236,8 @@ def harmonic_grid(
     # short profiles, is rounded up to a length with small prime factors, whose FFT is many
     # times faster than one of a length with a large prime factor.
     n_fft = n_points
-    shortest = math.ceil(MIN_BINS_BELOW_BAND / (lower * dx))
-    if n_points < shortest:
+    shortest = long_period_points(n_points, dx, lower)
+    if shortest is not None:
         if shortest > MAX_SYNTHESIS_POINTS:
             raise InputError(
                 f"band = {band!r} cycles/m: its lower limit needs a synthesis period of "
