@@ -155,7 +155,8 @@ def test_tyre_damping_on_a_piecewise_linear_road_is_exact(wu2020):
     # exact response then follows by the matrix exponential of [x; z; s] with z' = s,
     # s' = 0 over each step (s the step's slope): a route independent of discretize's
     # Gamma_1 / Gamma_2 formulas. The road velocity held linearly between its samples (as
-    # it was) led by half a step: heave_acc 0.54 % off at c_t = 300 N s/m, falling only as dt.
+    # it was) led by half a step: heave_acc 0.67 % off here at c_t = 300 N s/m (0.45-0.67 %
+    # over other roads), falling only as dt.
     from ridecast.road import iso8608_profiles, wheel_inputs
 
     vehicle = replace_corners(wu2020, tire_damping=300.0)
@@ -469,6 +470,9 @@ def test_unwritable_output_is_an_input_error(tmp_path, name):
 
 
 def test_bad_inputs_raise_input_error(wu2020):
+    for hold in ("foh", "zoh"):  # checked for both holds, though only FOH uses them
+        with pytest.raises(InputError, match=r"rates: \(3, 0\)"):
+            discretize([[-1.0]], [[1.0]], 0.1, hold, [(3, 0)])
     model = models.build(wu2020, "quarter")
     t = np.arange(10) * 1e-3
     with pytest.raises(InputError, match="shape"):

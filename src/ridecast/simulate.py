@@ -29,8 +29,8 @@ of it) the displacement input is reproduced exactly. The road velocities (the ty
 input) are taken between samples as the slope of the held displacement (``rates`` of
 :func:`discretize`), which keeps the pair consistent: exact for such a road, where holding
 the velocity samples linearly as well (``scipy.signal.lsim`` on the same matrices) leads the
-velocity by half a step, a first-order error (full8 with c_t = 300 N s/m: 0.54 % of heave_acc
-at dt = 1 ms).
+velocity by half a step, a first-order error (full8 with c_t = 300 N s/m: 0.45-0.67 % of
+heave_acc at dt = 1 ms, by road realisation).
 
 Batching
 --------
@@ -156,6 +156,9 @@ def discretize(
     dt = _check_dt(dt)
     if hold not in HOLDS:
         raise InputError(f"hold = {hold!r}: must be one of {', '.join(HOLDS)}")
+    for rate, value in rates:
+        if not (0 <= rate < p and 0 <= value < p and rate != value):
+            raise InputError(f"rates: ({rate}, {value}) must be two different inputs of {p}")
     if hold == "zoh":
         augmented = np.zeros((n + p, n + p))
         augmented[:n, :n] = a * dt
@@ -172,8 +175,6 @@ def discretize(
     gamma_2 = exponential[:n, n + p :]
     now, following = gamma_1 - gamma_2, gamma_2.copy()
     for rate, value in rates:
-        if not (0 <= rate < p and 0 <= value < p and rate != value):
-            raise InputError(f"rates: ({rate}, {value}) must be two different inputs of {p}")
         now[:, value] -= gamma_1[:, rate] / dt
         following[:, value] += gamma_1[:, rate] / dt
         now[:, rate] = 0.0
