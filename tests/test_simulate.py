@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 import itertools
 import sys
 
@@ -429,6 +430,20 @@ def test_response_files_round_trip(tmp_path, wu2020):
     assert np.array_equal(again.values, values)
     with pytest.raises(InputError, match="realization"):
         response.to_csv(tmp_path / "x.csv", realization=2)
+
+
+def test_netcdf_from_before_the_json_copy_keeps_its_dict_attributes(tmp_path):
+    # Files written before ridecast_attrs held dicts as JSON text attributes: still decoded.
+    xr = pytest.importorskip("xarray")
+    loads = {"front_left_tire_force": 3500.0}
+    dataset = xr.Dataset(
+        {"heave_acc": (("realization", "time"), np.zeros((1, 3)))},
+        coords={"realization": [0], "time": np.arange(3) * 0.1},
+        attrs={"model": "full8", "static_tire_loads": json.dumps(loads)},
+    )
+    dataset.to_netcdf(tmp_path / "old.nc")
+    again = Response.from_netcdf(tmp_path / "old.nc")
+    assert again.attrs == {"model": "full8", "static_tire_loads": loads}
 
 
 @pytest.mark.parametrize("name", ["r.nc", "r.csv"])

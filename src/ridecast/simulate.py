@@ -679,6 +679,8 @@ class Response:
         attrs = dict(dataset.attrs)
         if ATTRS_KEY in attrs:
             attrs = json.loads(attrs[ATTRS_KEY])
+        else:  # a file from elsewhere, or from ridecast before ATTRS_KEY: dicts as JSON text
+            attrs = {key: _json_object_or_value(value) for key, value in attrs.items()}
         return cls(np.asarray(dataset["time"].values), channels, values, attrs)
 
     @classmethod
@@ -751,6 +753,17 @@ def _xarray() -> Any:
             "NetCDF files need xarray and netCDF4: pip install 'ridecast[io]'"
         ) from None
     return xarray
+
+
+def _json_object_or_value(value: Any) -> Any:
+    """A JSON object's text back as a dict (how ridecast wrote dict attributes before
+    :data:`ATTRS_KEY`); any other value as it is."""
+    if isinstance(value, str) and value.startswith("{"):
+        try:
+            return json.loads(value)
+        except ValueError:
+            return value
+    return value
 
 
 #: The NetCDF attribute holding a response's attributes as JSON.
