@@ -560,8 +560,12 @@ def test_consistency_warnings(paper_car_case):
     assert fc.forecast(records, vehicle, "naive").details["warnings"] == []
     other = load_vehicle("mpe2023")
     warnings = fc.forecast(records, other, "naive").details["warnings"]
-    assert any("rig.toml names vehicle 'wu2020'" in w for w in warnings)
+    assert any("the rig was run with vehicle 'wu2020' of digest" in w for w in warnings)
     assert any("equivalent corner mass" in w and "did not test" in w for w in warnings)
+    # The same name, other parameters (an edited copy): only the digest tells them apart.
+    corners = {c: dataclasses.replace(s, spring_stiffness=30e3) for c, s in vehicle.corners.items()}
+    edited = fc.consistency_warnings(records, vehicle.replace(corners=corners))
+    assert len(edited) == 1 and "other parameters" in edited[0]
     renamed = vehicle.replace(name="wu2020-copy")
     assert fc.consistency_warnings(records, renamed) == [
         "rig.toml names vehicle 'wu2020'; the forecast is for 'wu2020-copy'"
@@ -668,11 +672,33 @@ def test_forecast_takes_the_vehicle_rig_toml_names(paper_car_case, tmp_path):
         ("wu2020", str(tmp_path / "gone.toml")),
         ("prototype 7", ""),
     ):
-        with pytest.raises(InputError, match="give it with --vehicle"):
+        with pytest.raises(InputError, match="with --vehicle"):
             named(vehicle, source)
-    # The virtual rig records its vehicle's source, and write_rig / read_rig keep it.
+    # The virtual rig records its vehicle's source and digest, and write_rig / read_rig keep
+    # them; a relative source is taken from the rig directory, not the working directory.
     back = rig.read_rig(rig.write_rig(records, tmp_path / "rig"))
     assert back.vehicle_source == records.vehicle_source == "preset wu2020"
+    assert back.vehicle_digest == records.vehicle_digest == load_vehicle("wu2020").digest
+    (tmp_path / "rig" / "car.toml").write_text(load_vehicle("wu2020").to_toml())
+    relative = dataclasses.replace(back, vehicle_source="car.toml")
+    assert default_vehicle(relative) == str(tmp_path / "rig" / "car.toml")
+    # A car built in Python has no file to load: the rig says so, the forecast asks.
+    built = load_vehicle("wu2020").replace(source="")
+    unknown = rig.virtual_rig_from_inputs(built, records_inputs(records))
+    assert unknown.vehicle_source == "unknown (built in Python)"
+    with pytest.raises(InputError, match="with --vehicle"):
+        default_vehicle(unknown)
+
+
+def records_inputs(records):
+    """The wheel inputs of a rig's records (road columns and their spline rates)."""
+    from ridecast.road import WheelInputs
+    from ridecast.road.wheels import spline_rate
+
+    road = np.array([records.corners[c].road for c in CORNERS])
+    return WheelInputs(
+        time=records.time, vertical=road, vertical_velocity=spline_rate(records.time, road)
+    )
 
 
 def test_a_changed_vehicle_says_so_in_its_source():
@@ -682,3 +708,6 @@ def test_a_changed_vehicle_says_so_in_its_source():
     corners = {c: dataclasses.replace(s, damping=3000.0) for c, s in vehicle.corners.items()}
     assert vehicle.replace(corners=corners).source == "preset wu2020, modified (corners)"
     assert vehicle.replace(source="mine").source == "mine"
+    # The digest follows the parameters only.
+    assert vehicle.replace(name="copy", description="x").digest == vehicle.digest
+    assert vehicle.replace(corners=corners).digest != vehicle.digest

@@ -61,6 +61,16 @@ def test_json_metrics_match_the_library(capsys, wu2020):
     assert document["run"]["vehicle_source"] == "preset wu2020"
 
 
+def test_controlled_runs_carry_the_same_provenance(wu2020):
+    from ridecast.control import OnOffSkyhook, Skyhook, simulate_controlled
+
+    inputs = road.road_wheel_inputs(wu2020, 20.0, 0.5, road="iso8608:C", seed=1, dt=1e-3)
+    for law in (Skyhook(c_sky=2000.0), OnOffSkyhook(c_min=300.0, c_max=4000.0)):
+        attrs = simulate_controlled("full8", wu2020, inputs, law).attrs
+        assert attrs["ridecast"] == ridecast.__version__
+        assert attrs["vehicle_source"] == "preset wu2020"
+
+
 def test_vehicle_file_source_is_its_absolute_path(tmp_path, monkeypatch):
     from ridecast.vehicle import load_vehicle, preset_text
 

@@ -326,7 +326,14 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
     from ridecast.road.wheels import coarse_time_step, largest_time_step
 
     warnings = []
-    if records.vehicle and records.vehicle != vehicle.name:
+    if records.vehicle_digest and records.vehicle_digest != vehicle.digest:
+        warnings.append(
+            f"the rig was run with vehicle {records.vehicle!r} of digest "
+            f"{records.vehicle_digest} ({records.vehicle_source or 'source unknown'}); the "
+            f"forecast is for {vehicle.name!r} of digest {vehicle.digest} ({vehicle.source}): "
+            "other parameters"
+        )
+    elif records.vehicle and records.vehicle != vehicle.name:
         warnings.append(
             f"rig.toml names vehicle {records.vehicle!r}; the forecast is for {vehicle.name!r}"
         )

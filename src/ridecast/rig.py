@@ -9,6 +9,7 @@ suspension model with two DOFs is usually set up in a laboratory"):
     description = "free text"                 # optional
     vehicle = "wu2020"                        # optional: the vehicle's name
     vehicle_source = "preset wu2020"          # optional: its preset, or its file's path
+    vehicle_digest = "3f0c..."                # optional: Vehicle.digest of its parameters
     speed = 20.0                              # optional: road speed of the input [m/s]
     sample_rate = 200.0                       # optional [Hz]; if given, the files must match it
     [corners.front_left]                      # one table per corner, all four required
@@ -100,7 +101,15 @@ TIME_STEP_TOLERANCE = 1e-3
 #: At most this many problems are listed for one rig directory.
 MAX_REPORTED_PROBLEMS = 25
 
-_TOP_KEYS = ("description", "vehicle", "vehicle_source", "speed", "sample_rate", "corners")
+_TOP_KEYS = (
+    "description",
+    "vehicle",
+    "vehicle_source",
+    "vehicle_digest",
+    "speed",
+    "sample_rate",
+    "corners",
+)
 _CORNER_KEYS = ("sprung_mass", "unsprung_mass", "file", "notes", "active", "units")
 
 
@@ -163,7 +172,9 @@ class RigRecords:
     vehicle : name of the vehicle the records belong to.
     vehicle_source : where that vehicle came from (``Vehicle.source``: ``"preset <name>"``
         or a file's absolute path), "" if unknown; ``ridecast forecast`` takes it without
-        ``--vehicle``.
+        ``--vehicle`` (a relative path from the rig directory).
+    vehicle_digest : :attr:`ridecast.vehicle.Vehicle.digest` of that vehicle, "" if unknown:
+        a forecast for a vehicle of another digest warns.
     """
 
     time: NDArray[np.float64]
@@ -172,6 +183,7 @@ class RigRecords:
     description: str = ""
     vehicle: str = ""
     vehicle_source: str = ""
+    vehicle_digest: str = ""
     metadata: dict[str, Any] = field(default_factory=dict)
 
     @property
@@ -225,6 +237,8 @@ def write_rig(records: RigRecords, directory: str | Path) -> Path:
         lines.append(f"vehicle = {_toml_string(records.vehicle)}")
     if records.vehicle_source:
         lines.append(f"vehicle_source = {_toml_string(records.vehicle_source)}")
+    if records.vehicle_digest:
+        lines.append(f"vehicle_digest = {_toml_string(records.vehicle_digest)}")
     if records.speed is not None:
         lines.append(f"speed = {float(records.speed)!r}  # m/s")
     lines.append(f"sample_rate = {float(records.sample_rate)!r}  # Hz")
@@ -315,7 +329,7 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
             problems.append(f"{where}: unknown key {key!r} (allowed: {', '.join(_TOP_KEYS)})")
     speed = _optional_positive(meta, "speed", where, problems)
     declared_rate = _optional_positive(meta, "sample_rate", where, problems)
-    for key in ("description", "vehicle", "vehicle_source"):
+    for key in ("description", "vehicle", "vehicle_source", "vehicle_digest"):
         if key in meta and not isinstance(meta[key], str):
             problems.append(f"{where}: {key} = {meta[key]!r}: must be a string")
     corner_tables = meta.get("corners")
@@ -374,6 +388,7 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
         description=meta.get("description", ""),
         vehicle=meta.get("vehicle", ""),
         vehicle_source=meta.get("vehicle_source", ""),
+        vehicle_digest=meta.get("vehicle_digest", ""),
         metadata={"directory": str(directory), "resampled": resample, "time_origin": origin},
     )
 
@@ -1072,7 +1087,8 @@ def virtual_rig(
         speed=None if speed is None else float(speed),
         description=description,
         vehicle=vehicle.name,
-        vehicle_source=vehicle.source,
+        vehicle_source=vehicle.source or "unknown (built in Python)",
+        vehicle_digest=vehicle.digest,
     )
     if extra_models is not None:
         return records, {prefix: runs[prefix] for prefix in extra}

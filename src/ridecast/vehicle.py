@@ -211,6 +211,16 @@ class Vehicle:
         """The vehicle as TOML text; :func:`loads_vehicle` gives back an equal vehicle."""
         return _dump_toml(self.to_dict())
 
+    @property
+    def digest(self) -> str:
+        """A fingerprint of every parameter (the first 16 hex digits of the SHA-256 of the
+        TOML text of :meth:`to_dict` without name and description): equal for vehicles with
+        equal parameters, whatever they are called or where they came from."""
+        import hashlib
+
+        data = {k: v for k, v in self.to_dict().items() if k not in ("name", "description")}
+        return hashlib.sha256(_dump_toml(data).encode("utf-8")).hexdigest()[:16]
+
 
 def check_corner(corner: str) -> str:
     """Return ``corner`` if it is one of :data:`CORNERS`, else raise an InputError."""

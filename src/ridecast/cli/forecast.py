@@ -50,9 +50,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def default_vehicle(records) -> str:
     """The vehicle of a forecast without ``--vehicle``: the one ``rig.toml`` records (its
-    preset, or its file if that still exists), wu2020 if it records none; one it cannot
-    find (an edited vehicle, a file gone, a name that is no preset) is an error asking for
-    ``--vehicle``."""
+    preset, or its file, a relative path taken from the rig directory), wu2020 if it
+    records none; one it cannot find (built in Python, a file gone, a name that is no
+    preset) is an error asking for ``--vehicle``. (A file edited since the rig was run is
+    loaded; the forecast then warns that its digest differs.)"""
     from pathlib import Path
 
     from ridecast.errors import InputError
@@ -61,15 +62,23 @@ def default_vehicle(records) -> str:
     source = records.vehicle_source
     if source.startswith("preset ") and source[len("preset ") :] in preset_names():
         return source[len("preset ") :]
-    if source and Path(source).is_file():
-        return source
-    if not source and records.vehicle in preset_names():
+    if source:
+        path = Path(source)
+        if not path.is_absolute():
+            path = Path(records.metadata.get("directory", ".")) / path
+        if path.is_file():
+            return str(path)
+        raise InputError(
+            f"rig.toml: vehicle {records.vehicle!r} from {source!r}, which cannot be loaded: "
+            "give it with --vehicle"
+        )
+    if records.vehicle in preset_names():
         return records.vehicle  # a rig.toml from before vehicle_source, or hand-written
-    if not source and not records.vehicle:
+    if not records.vehicle:
         return "wu2020"
     raise InputError(
-        f"rig.toml: vehicle {records.vehicle!r} from {source or 'a file'!r}, which cannot be "
-        "loaded as it was: give it with --vehicle"
+        f"rig.toml names vehicle {records.vehicle!r}, which is no preset, and records no "
+        "vehicle_source: give its file with --vehicle"
     )
 
 

@@ -73,7 +73,8 @@ def prepare_model(
     corners = dict(vehicle.corners)
     for corner in wheels:
         corners[corner] = dataclasses.replace(corners[corner], damping=0.0)
-    return build(vehicle.replace(corners=corners), name, **model_options)
+    # The same vehicle, its passive dampers replaced by the controlled ones: same source.
+    return build(vehicle.replace(corners=corners, source=vehicle.source), name, **model_options)
 
 
 @dataclass(frozen=True)
@@ -349,12 +350,15 @@ def controller_label(controller: Controller) -> str:
 
 def to_response(run: ControlledRun, wheel_inputs: Any):
     """The :class:`ridecast.simulate.Response` of a :class:`ControlledRun`."""
+    from ridecast import __version__
     from ridecast.simulate import Response
 
     model = run.model
     attrs = {
+        "ridecast": __version__,
         "model": model.name,
         "vehicle": model.vehicle.name,
+        "vehicle_source": model.vehicle.source,
         "speed": float(getattr(wheel_inputs, "speed", 0.0)),
         "hold": "foh",
         "static_tire_loads": {
