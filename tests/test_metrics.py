@@ -560,6 +560,11 @@ def test_metric_inputs_are_checked():
             lambda: metrics.rms([[1 + 1j, 2], [3]]),
             r"signal = .*: must be numbers in a rectangular array",
         ),
+        # Scalars as the arrays: text and bools refused (float() took "1000" and True).
+        (lambda: metrics.weighted_rms(np.ones(100), "1000"), "fs: .* number, got '1000'"),
+        (lambda: metrics.weighted_rms(np.ones(100), True), "fs: .* number, got True"),
+        (lambda: metrics.comfort_reaction("0.5"), "a_w: .* number, got '0.5'"),
+        (lambda: metrics.mtvv(np.ones(3000), 1000.0, window="1"), "window: .* got '1'"),
     ],
     ids=[
         "dlc-load-shape",
@@ -570,6 +575,10 @@ def test_metric_inputs_are_checked():
         "psd_at-text",
         "rms-ragged",
         "rms-ragged-complex",
+        "fs-text",
+        "fs-bool",
+        "a_w-text",
+        "window-text",
     ],
 )
 def test_malformed_arguments_raise_input_error(call, message):

@@ -254,11 +254,17 @@ def _lowest_filter_frequency(name: str) -> float:
     return min(w for _, _, w in _analog_sections(name)) / (2 * math.pi)
 
 
+def _number(value: Any) -> float:
+    """``float(value)`` for a real number; a bool or text (which ``float`` would take) is a
+    ValueError, as the array arguments refuse them (:func:`_as_array`)."""
+    if isinstance(value, bool | str | bytes):
+        raise ValueError(value)
+    return float(value)
+
+
 def _check_fs(fs: float) -> float:
-    if isinstance(fs, bool):
-        raise InputError(f"fs: sampling frequency must be a number [Hz], got {fs!r}")
     try:
-        fs = float(fs)
+        fs = _number(fs)
     except (TypeError, ValueError):
         raise InputError(f"fs: sampling frequency must be a number, got {fs!r}") from None
     if not math.isfinite(fs) or fs <= 0:
@@ -613,7 +619,7 @@ def running_rms(
     x = _as_signal(signal_values)
     fs = _check_fs(fs)
     try:
-        window = float(window)
+        window = _number(window)
     except (TypeError, ValueError):
         raise InputError(f"window: integration time must be a number [s], got {window!r}") from None
     if not (math.isfinite(window) and window * fs >= 2):
@@ -695,7 +701,7 @@ _REACTION_SPLITS = (
 
 def _check_magnitude(a_w: float) -> float:
     try:
-        value = float(a_w)
+        value = _number(a_w)
     except (TypeError, ValueError):
         raise InputError(f"a_w: weighted acceleration must be a number, got {a_w!r}") from None
     if not math.isfinite(value) or value < 0:
