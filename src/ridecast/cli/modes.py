@@ -39,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     title = f"{model.vehicle.name}: {model.name}, {model.n_dofs} DOF"
     if model.name == "quarter":
-        title += f" ({model.corners[0]}, sprung mass {model.sprung_mass:.1f} kg)"
+        title += f" ({model.corners[0]}, sprung mass {model.sprung_mass:.4g} kg)"
     print(title)
     print(
         f"{'mode':>4}  {'f_n [Hz]':>9}  {'f_d [Hz]':>9}  {'zeta':>6}  {'f_0 [Hz]':>9}"
