@@ -373,15 +373,20 @@ def test_cli_writes_a_readable_directory(tmp_path, capsys):
     with pytest.raises(SystemExit) as error:  # no road: argparse's own error, exit 2
         parser.parse_args(["rig", "--out", str(out)])
     assert error.value.code == 2
-    # The virtual rig writes over its own directory, never over one it did not write (a
-    # measured rig's records were replaced without a word).
+    # The virtual rig writes over a virtual rig's directory (marked virtual = true, as a
+    # case study's rigs are too), never over a measured rig's (its records were replaced
+    # without a word).
     again = ["rig", "--road", "iso8608:C", "--seed", "2", "--duration", "2", "--out", str(out)]
     args = parser.parse_args(again)
     assert args.func(args) == 0
     meta = out / "rig.toml"
-    meta.write_text(meta.read_text().replace("virtual rig:", "shaker test 12 March:"))
+    assert rig.read_rig(out).virtual
+    text = meta.read_text()
+    assert "virtual = true" in text
+    meta.write_text(text.replace("virtual = true", "virtual = false"))
+    assert not rig.read_rig(out).virtual
     before = (out / "front_left.csv").read_bytes()
-    with pytest.raises(InputError, match="the virtual rig did not write"):
+    with pytest.raises(InputError, match="not a virtual rig's"):
         args.func(args)
     assert (out / "front_left.csv").read_bytes() == before
     shutil.rmtree(out)

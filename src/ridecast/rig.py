@@ -10,6 +10,7 @@ suspension model with two DOFs is usually set up in a laboratory"):
     vehicle = "wu2020"                        # optional: the vehicle's name
     vehicle_source = "preset wu2020"          # optional: its preset, or its file's path
     vehicle_digest = "3f0c..."                # optional: Vehicle.digest of its parameters
+    virtual = false                           # optional: true if simulated (ridecast rig)
     speed = 20.0                              # optional: road speed of the input [m/s]
     sample_rate = 200.0                       # optional [Hz]; if given, the files must match it
     [corners.front_left]                      # one table per corner, all four required
@@ -106,6 +107,7 @@ _TOP_KEYS = (
     "vehicle",
     "vehicle_source",
     "vehicle_digest",
+    "virtual",
     "speed",
     "sample_rate",
     "corners",
@@ -175,6 +177,8 @@ class RigRecords:
         ``--vehicle`` (a relative path from the rig directory).
     vehicle_digest : :attr:`ridecast.vehicle.Vehicle.digest` of that vehicle, "" if unknown:
         a forecast for a vehicle of another digest warns.
+    virtual : simulated by :func:`virtual_rig`, not measured (``ridecast rig --out`` writes
+        over such a directory only: :func:`check_overwritable`).
     """
 
     time: NDArray[np.float64]
@@ -184,6 +188,7 @@ class RigRecords:
     vehicle: str = ""
     vehicle_source: str = ""
     vehicle_digest: str = ""
+    virtual: bool = False
     metadata: dict[str, Any] = field(default_factory=dict)
 
     @property
@@ -217,6 +222,24 @@ class RigRecords:
 # Writing
 
 
+def check_overwritable(directory: str | Path) -> None:
+    """Refuse (:class:`InputError`) a ``directory`` holding a rig.toml not marked
+    ``virtual = true``: its records may be measured ones, which nothing could restore."""
+    meta = Path(directory) / "rig.toml"
+    if not meta.is_file():
+        return
+    try:
+        virtual = tomllib.loads(meta.read_text(encoding="utf-8-sig")).get("virtual") is True
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        virtual = False
+    if not virtual:
+        raise InputError(
+            f"--out {directory}: holds a rig directory that is not a virtual rig's (its "
+            "rig.toml has no 'virtual = true'); its records would be overwritten: give "
+            "another --out"
+        )
+
+
 def write_rig(records: RigRecords, directory: str | Path) -> Path:
     """Write ``rig.toml`` and the four corner CSV files (SI units) into ``directory``.
 
@@ -239,6 +262,8 @@ def write_rig(records: RigRecords, directory: str | Path) -> Path:
         lines.append(f"vehicle_source = {_toml_string(records.vehicle_source)}")
     if records.vehicle_digest:
         lines.append(f"vehicle_digest = {_toml_string(records.vehicle_digest)}")
+    if records.virtual:
+        lines.append("virtual = true  # simulated by ridecast's virtual rig")
     if records.speed is not None:
         lines.append(f"speed = {float(records.speed)!r}  # m/s")
     lines.append(f"sample_rate = {float(records.sample_rate)!r}  # Hz")
@@ -332,6 +357,8 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
     for key in ("description", "vehicle", "vehicle_source", "vehicle_digest"):
         if key in meta and not isinstance(meta[key], str):
             problems.append(f"{where}: {key} = {meta[key]!r}: must be a string")
+    if "virtual" in meta and not isinstance(meta["virtual"], bool):
+        problems.append(f"{where}: virtual = {meta['virtual']!r}: must be true or false")
     corner_tables = meta.get("corners")
     if not isinstance(corner_tables, dict):
         problems.append(f"{where}: missing [corners.<corner>] tables for {', '.join(CORNERS)}")
@@ -389,6 +416,7 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
         vehicle=meta.get("vehicle", ""),
         vehicle_source=meta.get("vehicle_source", ""),
         vehicle_digest=meta.get("vehicle_digest", ""),
+        virtual=meta.get("virtual", False),
         metadata={"directory": str(directory), "resampled": resample, "time_origin": origin},
     )
 
@@ -1089,6 +1117,7 @@ def virtual_rig(
         vehicle=vehicle.name,
         vehicle_source=vehicle.source or "unknown (built in Python)",
         vehicle_digest=vehicle.digest,
+        virtual=True,
     )
     if extra_models is not None:
         return records, {prefix: runs[prefix] for prefix in extra}

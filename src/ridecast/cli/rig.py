@@ -48,35 +48,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-#: How the virtual rig's rig.toml descriptions begin (a directory so described may be
-#: written over; any other rig directory holds records ridecast did not make).
-VIRTUAL_RIG = "virtual rig:"
-
-
-def _check_not_a_measured_rig(out: str) -> None:
-    """Refuse an ``--out`` holding a rig.toml the virtual rig did not write (its records may
-    be measured ones, which nothing could restore)."""
-    import tomllib
-    from pathlib import Path
-
-    from ridecast.errors import InputError
-
-    meta = Path(out) / "rig.toml"
-    if not meta.is_file():
-        return
-    try:
-        description = str(
-            tomllib.loads(meta.read_text(encoding="utf-8-sig")).get("description", "")
-        )
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
-        description = "(unreadable)"
-    if not description.startswith(VIRTUAL_RIG):
-        raise InputError(
-            f"--out {out}: holds a rig directory the virtual rig did not write (rig.toml: "
-            f"{description!r}); its records would be overwritten: give another --out"
-        )
-
-
 def run(args: argparse.Namespace) -> int:
     import json
 
@@ -88,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     problems = check_road_options(args)
     if problems:
         raise InputError("\n  ".join(problems))
-    _check_not_a_measured_rig(args.out)
+    rig.check_overwritable(args.out)
     vehicle = load_vehicle(args.vehicle, "rig")
     controller = None
     if args.controller:
@@ -98,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
     inputs = road_inputs(args, vehicle)
     source = args.road_file or f"{args.road} seed {used_seed(args)}"
     description = (
-        f"{VIRTUAL_RIG} {vehicle.name}, road {source}, {args.speed:g} m/s, "
+        f"virtual rig: {vehicle.name}, road {source}, {args.speed:g} m/s, "
         f"controller {args.controller or 'passive'}, noise {args.noise:g}"
     )
     records = rig.virtual_rig_from_inputs(
