@@ -459,7 +459,7 @@ def weight_signal(
         # Zero padding long enough for the weighting's impulse response to die out makes the
         # spectral product a linear (causal) convolution, not a circular one: without it the
         # step from the record's end back to its start is weighted as if it were signal.
-        padded = n + math.ceil(SETTLING_CYCLES * fs / _lowest_filter_frequency(weighting))
+        padded = n + math.ceil(SETTLING_CYCLES * fs / lowest)
         n_fft = scipy.fft.next_fast_len(padded, real=True)
         response = frequency_weighting(weighting, scipy.fft.rfftfreq(n_fft, d=1.0 / fs))
         rows = x.reshape(-1, n)

@@ -779,15 +779,18 @@ def _attrs_json(attrs: dict[str, Any]) -> str:
             return value.tolist()
         raise TypeError
 
-    for key, value in attrs.items():
-        try:
-            json.dumps(value, default=plain, allow_nan=False)
-        except (TypeError, ValueError):
-            raise InputError(
-                f"attrs[{key!r}] = {value!r}: not storable in a file (numbers, text, bools, "
-                "None, lists and dicts of them)"
-            ) from None
-    return json.dumps(attrs, default=plain, allow_nan=False)
+    try:
+        return json.dumps(attrs, default=plain, allow_nan=False)
+    except (TypeError, ValueError):
+        for key, value in attrs.items():  # which one: for the message
+            try:
+                json.dumps(value, default=plain, allow_nan=False)
+            except (TypeError, ValueError):
+                raise InputError(
+                    f"attrs[{key!r}] = {value!r}: not storable in a file (numbers, text, "
+                    "bools, None, lists and dicts of them)"
+                ) from None
+        raise
 
 
 # --------------------------------------------------------------------------------------------
