@@ -127,10 +127,10 @@ def modes(model: LinearModel) -> list[Mode]:
             continue  # each complex pair once
         shape = vector[:n]
         roots.append((value, shape.real if is_real else shape, is_real))
-    undamped, normal, free, unstable = _undamped(model, null.shape[1])
+    undamped, normal, free, negative = _undamped(model, null.shape[1])
     paired = (
         _pair_with_normal_modes(model, roots, undamped[~free], normal[:, ~free])
-        if roots and not unstable
+        if roots and negative is None
         else {}
     )
     out = [_free_mode(model, shape) for shape in _free_basis(null).T]
@@ -246,13 +246,10 @@ def normal_modes(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
     negative one (K not positive semi-definite: the model would be statically unstable)
     raises :class:`~ridecast.errors.InputError`.
     """
-    undamped, shapes, _, unstable = _undamped(model, _free_motions(model).shape[1])
-    if unstable:
-        eigenvalue = scipy.linalg.eigh(
-            model.stiffness_matrix, model.mass_matrix, eigvals_only=True
-        )[0]
+    undamped, shapes, _, negative = _undamped(model, _free_motions(model).shape[1])
+    if negative is not None:
         raise InputError(
-            f"stiffness matrix: not positive semi-definite (eigenvalue {eigenvalue:.4g} "
+            f"stiffness matrix: not positive semi-definite (eigenvalue {negative:.4g} "
             "1/s^2 of K phi = w^2 M phi): the model is statically unstable"
         )
     return undamped, shapes
@@ -262,12 +259,13 @@ def _undamped(
     model: LinearModel, free_count: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
     """Undamped frequencies [Hz] and shapes, which are free (the ``free_count`` eigenvalues
-    nearest 0: exactly 0 Hz), and whether K is indefinite (statically unstable)."""
+    nearest 0: exactly 0 Hz), and the negative eigenvalue w^2 [1/s^2] that makes K indefinite
+    (statically unstable), None if there is none."""
     eigenvalues, shapes = scipy.linalg.eigh(model.stiffness_matrix, model.mass_matrix)
     scale = max(abs(eigenvalues[-1]), 1e-300)
     free = np.zeros(eigenvalues.size, dtype=bool)
     free[np.argsort(np.abs(eigenvalues))[:free_count]] = True
     undamped = np.sqrt(np.clip(eigenvalues, 0.0, None)) / (2 * np.pi)
     undamped[free] = 0.0
-    unstable = bool(eigenvalues[0] < -_NORMAL_TOLERANCE * scale)
-    return undamped, shapes, free, unstable
+    negative = float(eigenvalues[0]) if eigenvalues[0] < -_NORMAL_TOLERANCE * scale else None
+    return undamped, shapes, free, negative
