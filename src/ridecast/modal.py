@@ -257,7 +257,7 @@ def normal_modes(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
 
 def _undamped(
     model: LinearModel, free_count: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float | None]:
     """Undamped frequencies [Hz] and shapes, which are free (the ``free_count`` eigenvalues
     nearest 0: exactly 0 Hz), and the negative eigenvalue w^2 [1/s^2] that makes K indefinite
     (statically unstable), None if there is none."""
