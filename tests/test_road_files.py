@@ -90,8 +90,10 @@ def test_profile_validation():
         RoadProfile([0.0, 1.0, 1.0], [0, 0, 0], [0, 0, 0])
     with pytest.raises(InputError, match="shape"):
         RoadProfile([0.0, 1.0], [0, 0, 0], [0, 0])
-    with pytest.raises(InputError, match="not finite"):
+    with pytest.raises(InputError, match=r"^left: value nan at index 1 is not finite$"):
         RoadProfile([0.0, 1.0], [0, np.nan], [0, 0])
+    with pytest.raises(InputError, match=r"^right: value inf at index \(1, 0\) is not finite$"):
+        RoadProfile([0.0, 1.0], [[0, 0], [0, 0]], [[0, 0], [np.inf, 0]])
     with pytest.raises(InputError, match="both or neither"):
         RoadProfile([0.0, 1.0], [0, 0], [0, 0], left_lateral=[0, 0])
     with pytest.raises(InputError, match="n_points >= 2"):

@@ -203,6 +203,12 @@ def test_events():
         cosine_bump(0.05, 2.0, position=9.0, length=10.0)
     with pytest.raises(InputError, match="track"):
         cosine_bump(0.05, 1.0, track="middle")
+    # a phase that is not a number had given an all-NaN signal (and a road refused for
+    # its heights, not its phase)
+    with pytest.raises(InputError, match=r"^phase = nan: must be finite \[rad\]$"):
+        sine_road(0.01, 5.0, phase=float("nan"))
+    with pytest.raises(InputError, match=r"^phase = inf: must be finite \[rad\]$"):
+        sine_signal([0.0, 1.0], 0.01, 1.0, phase=float("inf"))
 
 
 @pytest.mark.parametrize(

@@ -501,7 +501,9 @@ def test_bad_inputs_raise_input_error(wu2020):
         lsim_foh([[-1.0]], [[1.0]], [[1.0]], [[0.0]], np.zeros((2, 5)), 1e-3)
     vertical = np.zeros((2, 4, 10))
     vertical[1, 2, 7] = np.nan
-    with pytest.raises(InputError, match="realisation 1, corner rear_left, sample 7"):
+    with pytest.raises(
+        InputError, match="vertical: value nan at realisation 1, corner rear_left, sample 7 "
+    ):
         simulate(models.build(wu2020, "full8"), WheelInputs(t, vertical, np.zeros((2, 4, 10))))
     with pytest.raises(InputError, match="unstable"):  # x' = x: e^t overflows at t ~ 710 s
         lsim_foh([[1.0]], [[1.0]], [[1.0]], [[0.0]], np.ones((1, 2000)), 1.0)

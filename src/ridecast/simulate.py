@@ -990,7 +990,7 @@ def simulate(
 
                 realization, corner, sample = bad[0]
                 raise InputError(
-                    f"wheel_inputs.{name}: value {value[realization, corner, sample]!r} at "
+                    f"wheel_inputs.{name}: value {float(value[realization, corner, sample])} at "
                     f"realisation {realization}, corner {CORNERS[corner]}, sample {sample} "
                     "is not finite"
                 ) from None

@@ -244,7 +244,8 @@ def sine_road(
     wavelength = _positive("wavelength", wavelength, "m")
     x = _grid(length, dx)
     _resolved("wavelength", wavelength, dx, 1.0, "spatial frequency, 1 / wavelength,", True)
-    z = amplitude * np.sin(2.0 * np.pi * x / wavelength + float(phase))
+    phase = _finite("phase", phase, "rad")
+    z = amplitude * np.sin(2.0 * np.pi * x / wavelength + phase)
     return _on_tracks(x, z, track, f"sine a = {amplitude:g} m, wavelength {wavelength:g} m")
 
 
@@ -336,7 +337,7 @@ def sine_signal(
     t = np.asarray(time, dtype=float)
     amplitude = _finite("amplitude", amplitude, "m")
     omega = 2.0 * np.pi * _positive("frequency", frequency, "Hz")
-    angle = omega * t + float(phase)
+    angle = omega * t + _finite("phase", phase, "rad")
     return amplitude * np.sin(angle), amplitude * omega * np.cos(angle)
 
 

@@ -54,8 +54,9 @@ def _as_track(name: str, values: ArrayLike | None, n_points: int) -> NDArray[np.
             f"(n_realizations, {n_points}), matching distance"
         )
     if not np.all(np.isfinite(array)):
-        index = np.unravel_index(np.argmax(~np.isfinite(array)), array.shape)
-        raise InputError(f"{name}: value {array[index]!r} at index {index} is not finite")
+        index = tuple(int(i) for i in np.unravel_index(np.argmax(~np.isfinite(array)), array.shape))
+        where = index[0] if len(index) == 1 else index
+        raise InputError(f"{name}: value {float(array[index])} at index {where} is not finite")
     array.setflags(write=False)
     return array
 
