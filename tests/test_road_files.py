@@ -86,7 +86,9 @@ def test_missing_and_binary_files(tmp_path):
 
 
 def test_profile_validation():
-    with pytest.raises(InputError, match="strictly increasing"):
+    with pytest.raises(
+        InputError, match=r"increasing; distance\[2\] = 1.0 follows distance\[1\] = 1.0 \[m\]$"
+    ):
         RoadProfile([0.0, 1.0, 1.0], [0, 0, 0], [0, 0, 0])
     with pytest.raises(InputError, match="shape"):
         RoadProfile([0.0, 1.0], [0, 0, 0], [0, 0])

@@ -105,7 +105,7 @@ class RoadProfile:
             i = int(np.argmax(steps <= 0.0))
             raise InputError(
                 f"distance: must be strictly increasing; distance[{i + 1}] = "
-                f"{distance[i + 1]!r} follows distance[{i}] = {distance[i]!r} [m]"
+                f"{float(distance[i + 1])} follows distance[{i}] = {float(distance[i])} [m]"
             )
         distance.setflags(write=False)
         object.__setattr__(self, "distance", distance)
