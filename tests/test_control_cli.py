@@ -233,3 +233,16 @@ def test_compare_says_an_unstable_loop(capsys):
     assert main([*base, "--f-max", "2000", "--controllers", "groundhook:c_ground=20000"]) == 0
     err = capsys.readouterr().err
     assert "ridecast compare: warning: " in err and "only the force limit f_max bounds" in err
+
+
+def test_compare_says_which_laws_lift_a_tyre_off(capsys):
+    parser = argparse.ArgumentParser()
+    compare.register(parser.add_subparsers())
+    argv = ["compare", "--model", "full8", "--road", "iso8608:E", "--seed", "1", "--duration"]
+    args = parser.parse_args([*argv, "2", "--controllers", "passive,skyhook"])
+    assert args.func(args) == 0
+    captured = capsys.readouterr()
+    row = next(line for line in captured.out.splitlines() if line.startswith("tyre lift-off"))
+    assert all(float(value) > 0.01 for value in row.split()[-2:])
+    assert "warning: the tyres would lift off" in captured.err
+    assert "(under passive " in captured.err and ", under skyhook " in captured.err

@@ -210,6 +210,18 @@ def test_bad_arguments(wu2020):
         wheel_input_spectrum(f, 20.0, 256e-6, 2.6, 1.6, band=(2.83, 0.011))
     unbounded = wheel_input_spectrum(f, 20.0, 256e-6, 2.6, 1.6, band=(0.0, np.inf))
     assert np.all(unbounded[:, 0, 0].real > 0)
+    # A grid of 0 to 19 points per decade had given 3 points (heave RMS 0.25 for 0.80).
+    for points in (0, 1, -5, 2.5, True):
+        with pytest.raises(InputError, match=r"points_per_decade = .* at least 20"):
+            output_rms(model, "C", 20.0, points_per_decade=points)
+    with pytest.raises(InputError, match=r"gd0 = True: must be a positive"):
+        output_rms(model, True, 20.0)
+    with pytest.raises(InputError, match="road class"):  # not used by a quarter car
+        output_rms(model, "C", 20.0, lateral="Z")
+    with pytest.raises(InputError, match=r"band = \(0.011, inf\): must be finite"):
+        output_rms(model, "C", 20.0, band=(0.011, np.inf))
+    one = output_rms(model, "C", 20.0, channels="front_left_travel")
+    assert list(one) == ["front_left_travel"]
 
 
 def test_frf_of_a_matrix_tuple_with_a_scalar_d():

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ridecast import metrics
-from ridecast.errors import InputError
+from ridecast.errors import InputError, RidecastWarning
 
 FS = 1000.0
 
@@ -62,6 +62,20 @@ def test_dynamic_load_coefficient_and_travel():
     travel = _sine(0.02, 5.0, 1.0)
     assert metrics.travel_rms(travel) == pytest.approx(0.02 / math.sqrt(2), rel=1e-12)
     assert metrics.travel_max(travel) == pytest.approx(0.02, rel=1e-12)
+
+
+def test_lift_off_fraction_of_a_sinusoid():
+    # Dynamic load a sin(wt) on static load W < a: the total load is negative while
+    # sin < -W / a, a share arccos(W / a) / pi of each period (1/3 for a = 2 W).
+    force = _sine(8000.0, 3.0, 1.0)
+    assert metrics.lift_off_fraction(force, 4000.0) == pytest.approx(1.0 / 3.0, abs=2e-3)
+    assert metrics.lift_off_fraction(force, 8000.0) == 0.0
+    batch = np.stack([force, 0.5 * force])  # per realisation, like the static loads
+    np.testing.assert_allclose(
+        metrics.lift_off_fraction(batch, [4000.0, 4000.0]), [1 / 3, 0.0], atol=2e-3
+    )
+    with pytest.raises(InputError, match="static_load"):
+        metrics.lift_off_fraction(force, -1.0)
 
 
 # ------------------------------------------------------------------ a_w, VDV, MTVV closed forms
@@ -320,6 +334,19 @@ def test_band_psd_table_is_psd_read_at_1_to_10_hz():
     assert table.shape == (2, 10)
     for row in range(2):
         np.testing.assert_allclose(table[row], np.interp(at, frequency, values[row]), rtol=1e-12)
+    # 300 samples at 1 kHz: 3.3 Hz bins, whose "1 Hz" value (read toward the emptied DC
+    # bin) had been 7 times low; refused, as are bins coarser than the spacing asked for.
+    with pytest.raises(InputError, match=r"bins are 3.33 Hz apart .* at least 1 s"):
+        metrics.band_psd_table(x[0, :300], FS)
+    with pytest.raises(InputError, match=r"bins are 2 Hz apart .* at least 1 s"):
+        metrics.band_psd_table(x[0, :500], FS, frequencies=[3.0, 4.0])
+    assert metrics.band_psd_table(x[0, :500], FS, frequencies=[4.0, 6.0])[1].shape == (2,)
+    with pytest.raises(InputError, match="frequencies = 'a': must be frequencies"):
+        metrics.band_psd_table(x, FS, frequencies="a")
+    with pytest.raises(InputError, match="psd_values: contain NaN"):
+        metrics.psd_at([0.0, 1.0], [1.0, np.nan], [0.5])
+    # at 0.25 Hz the default segment had been 1 sample, refused as an nperseg never given
+    assert metrics.psd(np.arange(10.0), 0.25)[0].size == 2
 
 
 # ------------------------------------------------------------------ batching
@@ -387,6 +414,36 @@ def test_ride_summary_structure_and_values():
     assert tire["rear_left_tire_force"]["dynamic_load_coefficient"] == pytest.approx(
         float(metrics.rms(channels["rear_left_tire_force"])) / 2800.0
     )
+
+
+def test_ride_summary_warns_of_tyres_lifting_off():
+    # A tyre in tension is the linear model's, not the car's: the run says so (a class E
+    # road at 20 m/s had reported its comfort with 20 % of the samples in tension).
+    heave = _sine(1.0, 2.0, 3.0)
+    lifting = {"front_left_tire_force": _sine(8000.0, 3.0, 3.0), "rear_left_tire_force": heave}
+    loads = {"front_left": 4000.0, "rear_left": 3000.0}
+    with pytest.warns(RidecastWarning, match=r"samples \(front_left 33.\d %\): "):
+        tire = metrics.ride_summary(lifting, FS, static_tire_loads=loads)["tire"]
+    assert tire["front_left_tire_force"]["lift_off_fraction"] == pytest.approx(1 / 3, abs=2e-3)
+    assert tire["rear_left_tire_force"]["lift_off_fraction"] == 0.0
+    quiet = metrics.ride_summary(
+        {"front_left_tire_force": heave}, FS, static_tire_loads={"front_left": 4000.0}
+    )
+    assert quiet["tire"]["front_left_tire_force"]["lift_off_fraction"] == 0.0
+
+
+def test_ride_summary_comfort_caveats():
+    noise = np.random.default_rng(5).normal(0.0, 3.0, 15000)
+    # Wf weights for motion sickness: its a_w is not read on the comfort scale (3 m/s^2 of
+    # white noise had been "not uncomfortable").
+    comfort = metrics.ride_summary({"seat_acc": noise}, FS, seat_weighting="Wf")["comfort"]
+    assert comfort["reaction"] is None and comfort["seat_weighted_rms"] > 0.0
+    assert metrics.ride_summary({"seat_acc": noise}, FS)["comfort"]["reaction"] is not None
+    # Shorter than one period of Wk's 0.4 Hz band limit: said; shorter than the 1 s
+    # running window: no MTVV.
+    with pytest.warns(RidecastWarning, match=r"\(0.5 s\) is shorter than one period"):
+        short = metrics.ride_summary({"seat_acc": noise[:500]}, FS)["comfort"]
+    assert short["seat_mtvv"] is None
 
 
 def test_ride_summary_batched_and_without_seat():

@@ -265,3 +265,17 @@ def test_no_seed_runs_are_reproducible(capsys):
         runs.append(json.loads(capsys.readouterr().out))
     assert runs[0]["run"]["seed"] == 0
     assert runs[0]["metrics"] == runs[1]["metrics"]
+
+
+def test_tyres_lifting_off_are_said(capsys):
+    # Class E at 20 m/s lifts the wheels in part of the samples, where the linear tyre pulls:
+    # a run had reported its comfort with no word of it (exit status 0 is kept: the
+    # figures are the linear model's).
+    argv = ["--model", "full8", "--road", "iso8608:E", "--seed", "1", "--duration", "3"]
+    assert run(argv) == 0
+    captured = capsys.readouterr()
+    assert "ridecast simulate: warning: the tyres would lift off" in captured.err
+    assert "lift-off in" in captured.out
+    assert run([*argv[:3], "iso8608:B", *argv[4:]]) == 0
+    captured = capsys.readouterr()
+    assert "lift off" not in captured.err and "lift-off" not in captured.out

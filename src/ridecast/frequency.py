@@ -44,6 +44,10 @@ from ridecast.errors import InputError
 #: (tests/test_frequency.py doubles the grid).
 POINTS_PER_DECADE = 400
 
+#: The coarsest grid taken: at 20 points per decade the step (12 %) is about the wheel-hop
+#: resonance's half-power bandwidth, below which the resonance falls between points.
+MIN_POINTS_PER_DECADE = 20
+
 
 def _system(system: Any) -> tuple[NDArray, NDArray, NDArray, NDArray, list[str], list[str]]:
     """(A, B, C, D, input names, output names) from a model, a StateSpace or a 4-tuple."""
@@ -306,13 +310,16 @@ def output_psd(
     v = _check_speed(speed)
     vehicle = model.vehicle
     width = float(vehicle.track_width if track_width is None else track_width)
+    if isinstance(channels, str):
+        channels = [channels]
     names = list(model.channels) if channels is None else list(channels)
     h_road = road_frequency_response(model, f, channels=names)
     lateral_rows, weights = _road_rows(model)
     total = np.zeros((f.size, len(names)))
     parts = [(~lateral_rows, _gd0(road), float(waviness))]
-    if lateral is not None and lateral_rows.any():
-        parts.append((lateral_rows, _gd0(lateral), 2.0))
+    lateral_level = None if lateral is None else _gd0(lateral)  # checked on any model
+    if lateral_level is not None and lateral_rows.any():
+        parts.append((lateral_rows, lateral_level, 2.0))
     for rows, level, w in parts:
         if not rows.any():
             continue
@@ -337,6 +344,14 @@ def frequency_grid(
 
     v = _check_speed(speed)
     lower, upper = check_band(DEFAULT_BAND if band is None else band)
+    integer = isinstance(points_per_decade, int | np.integer) and not isinstance(
+        points_per_decade, bool
+    )
+    if not (integer and points_per_decade >= MIN_POINTS_PER_DECADE):
+        raise InputError(
+            f"points_per_decade = {points_per_decade!r}: must be an integer of at least "
+            f"{MIN_POINTS_PER_DECADE} (see ridecast.frequency.POINTS_PER_DECADE)"
+        )
     decades = math.log10(upper / lower)
     count = max(3, math.ceil(decades * int(points_per_decade)))
     count += 1 - count % 2

@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import functools
 import math
+import warnings
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -54,13 +55,14 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ridecast.errors import InputError
+from ridecast.errors import InputError, RidecastWarning
 
 __all__ = [
     "COMFORT_REACTIONS",
     "COMFORT_SEAT_MULTIPLIERS",
     "FILTER_RATE_FACTOR",
     "HEALTH_SEAT_MULTIPLIERS",
+    "NOT_COMFORT_WEIGHTINGS",
     "SETTLING_CYCLES",
     "VIBRATION_FREE",
     "WEIGHTINGS",
@@ -72,6 +74,8 @@ __all__ = [
     "crest_factor",
     "dynamic_load_coefficient",
     "frequency_weighting",
+    "lift_off_fraction",
+    "lift_off_warning",
     "mtvv",
     "peak",
     "psd",
@@ -522,10 +526,31 @@ def dynamic_load_coefficient(tire_force: ArrayLike, static_load: ArrayLike) -> N
     Parameters
     ----------
     tire_force : array_like
-        Dynamic tyre load (total minus static) [N], time on the last axis.
+        Dynamic tyre load (total minus static, positive in compression) [N], time on the
+        last axis.
     static_load : array_like
         Static tyre load [N], > 0, broadcastable to the leading axes of ``tire_force``.
     """
+    force, static = _tire_force_and_load(tire_force, static_load)
+    return rms(force) / static
+
+
+def lift_off_fraction(tire_force: ArrayLike, static_load: ArrayLike) -> NDArray[np.float64]:
+    """Fraction of the samples in which the tyre would lift off: dynamic load below minus the
+    static load (the total load negative) [-].
+
+    The linear models keep the tyre force linear in its deflection, so in those samples the
+    tyre pulls the wheel down instead of leaving the road: the run is then that of a tyre
+    glued to the road, not of the car. Arguments as :func:`dynamic_load_coefficient`.
+    """
+    force, static = _tire_force_and_load(tire_force, static_load)
+    return np.mean(force < -np.asarray(static)[..., None], axis=-1)
+
+
+def _tire_force_and_load(
+    tire_force: ArrayLike, static_load: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Checked dynamic tyre load (..., n_time) and static load (broadcastable to ...)."""
     static = _as_array(static_load, "static_load", "static tyre loads [N]")
     if not np.all(np.isfinite(static)) or np.any(static <= 0):
         raise InputError(f"static_load: static tyre load must be > 0 N, got {static_load!r}")
@@ -540,7 +565,7 @@ def dynamic_load_coefficient(tire_force: ArrayLike, static_load: ArrayLike) -> N
             f"static_load: shape {static.shape} does not broadcast to the leading axes "
             f"{leading} of tire_force {force.shape} (time on the last axis)"
         )
-    return rms(force) / static
+    return force, static
 
 
 # --------------------------------------------------------------------------- ISO 2631-1
@@ -786,8 +811,8 @@ def vibration_total_value(
 
 
 def _default_nperseg(n: int, fs: float) -> int:
-    """Segments of about 4 s (power of two samples), frequency resolution ~0.25 Hz."""
-    return min(n, 2 ** math.ceil(math.log2(max(4.0 * fs, 1.0))))
+    """Segments of about 4 s (power of two samples, at least 2), resolution ~0.25 Hz."""
+    return min(n, 2 ** math.ceil(math.log2(max(4.0 * fs, 2.0))))
 
 
 def psd(
@@ -879,6 +904,8 @@ def psd_at(
         raise InputError(f"at_hz: must be finite frequencies in a 1-D list, got {at_hz!r}")
     if f.ndim != 1 or values.shape[-1] != f.size:
         raise InputError("psd_frequency: must be 1-D with the length of psd_values' last axis")
+    if not (np.all(np.isfinite(f)) and np.all(np.isfinite(values))):
+        raise InputError("psd_frequency, psd_values: contain NaN or infinite values")
     if np.any(np.diff(f) <= 0):
         raise InputError("psd_frequency: must be strictly increasing")
     if np.any(at < f[0]) or np.any(at > f[-1]):
@@ -899,7 +926,11 @@ def band_psd_table(
     """PSD values at 1, 2, ..., 10 Hz, as in Wu 2020, Table 3.
 
     Welch PSD (:func:`psd`, options passed through) read at ``frequencies`` by linear
-    interpolation (:func:`psd_at`).
+    interpolation (:func:`psd_at`). The PSD's bin spacing fs / nperseg must be at most the
+    smallest spacing of ``frequencies`` and below the lowest of them: a coarser spectrum
+    would be read between bins it does not resolve, or toward its DC bin, which the mean
+    removal empties (300 samples of white noise at 1 kHz, 3.3 Hz bins, had read 7 times
+    low at 1 Hz).
 
     Returns
     -------
@@ -909,8 +940,18 @@ def band_psd_table(
         PSD [U^2/Hz] (for accelerations (m/s^2)^2/Hz), shape
         ``(*signal.shape[:-1], len(frequencies))``.
     """
-    at = np.asarray(list(frequencies), dtype=float)
+    at = np.atleast_1d(_as_array(frequencies, "frequencies", "frequencies [Hz]"))
+    if at.ndim != 1:
+        raise InputError(f"frequencies = {_show(frequencies)}: must be a 1-D list [Hz]")
     frequency, values = psd(signal_values, fs, **psd_options)
+    spacing = frequency[1] - frequency[0]
+    finest = np.min(np.diff(np.sort(at))) if at.size > 1 else math.inf
+    if spacing > finest * (1 + 1e-9) or np.any(at < spacing):
+        raise InputError(
+            f"frequencies: the PSD's bins are {spacing:.3g} Hz apart (segments of "
+            f"{1.0 / spacing:.3g} s), too coarse to read at {_show(at.tolist())} Hz; give a "
+            f"record (and nperseg) of at least {1.0 / min(finest, float(np.min(at))):.3g} s"
+        )
     return at, psd_at(frequency, values, at)
 
 
@@ -926,6 +967,11 @@ def _plain_or_none(value: NDArray[np.float64]) -> float | list | None:
     """As :func:`_plain`, with None (JSON null) where the value is not finite."""
     value = np.asarray(value, dtype=float)
     return np.where(np.isfinite(value), value, None).tolist()
+
+
+#: Weightings whose a_w is not read on the comfort scale of ISO 2631-1 Annex C: Wf weights
+#: for motion sickness (Annex D), whose dose is a different measure.
+NOT_COMFORT_WEIGHTINGS = frozenset({"Wf"})
 
 
 #: A weighted RMS at most this fraction of the unweighted signal's RMS is rounding left by
@@ -964,16 +1010,25 @@ def ride_summary(
     dict
         ``{"metrics": {channel: {"rms", "peak", "std"}},
         "comfort": {"weighting", "weighting_method" (:func:`resolve_method`),
-        "seat_weighted_rms" [m/s^2], "seat_vdv" [m/s^1.75], "seat_mtvv" [m/s^2],
-        "seat_crest_factor" [-] (None for a vibration-free seat: a_w at most
-        :data:`VIBRATION_FREE` of the seat signal's RMS), "reaction"} or None without a seat
-        channel,
+        "seat_weighted_rms" [m/s^2], "seat_vdv" [m/s^1.75], "seat_mtvv" [m/s^2] (None for
+        a record shorter than the 1 s running window), "seat_crest_factor" [-] (None for a
+        vibration-free seat: a_w at most :data:`VIBRATION_FREE` of the seat signal's RMS),
+        "reaction" (None for a weighting in :data:`NOT_COMFORT_WEIGHTINGS`)} or None without
+        a seat channel,
         "suspension": {channel: {"travel_rms", "travel_max"}} [m] for ``*_travel``,
-        "tire": {channel: {"dynamic_load_coefficient"}} [-] for ``*_tire_force`` with a
-        static load}``. Values are floats, or nested lists for batched channels. The
-        reaction (:func:`comfort_reaction`) is read from the vertical seat a_w alone: ISO
-        2631-1 Annex C applies it to the vibration total value over all axes
-        (:func:`vibration_total_value`), of which this is a lower bound.
+        "tire": {channel: {"dynamic_load_coefficient", "lift_off_fraction"}} [-] for
+        ``*_tire_force`` with a static load}``. Values are floats, or nested lists for
+        batched channels. The reaction (:func:`comfort_reaction`) is read from the vertical
+        seat a_w alone: ISO 2631-1 Annex C applies it to the vibration total value over all
+        axes (:func:`vibration_total_value`), of which this is a lower bound.
+
+    Warns
+    -----
+    RidecastWarning
+        When a tyre would lift off (:func:`lift_off_fraction` above 0 in any realisation),
+        and when the seat record is shorter than one period of the weighting's lower band
+        limit f1 (2.5 s for Wk), over which a_w and the reaction miss the lowest part of
+        the band (0.5 s of a class C road at 20 m/s: a_w 0.30 against 0.46 m/s^2 over 10 s).
     """
     fs = _check_fs(fs)
     data = {name: _as_signal(values, name) for name, values in channels.items()}
@@ -997,7 +1052,19 @@ def ride_summary(
     if seat_channel in data:
         weighted = weight_signal(data[seat_channel], fs, seat_weighting)
         a_w = rms(weighted)
-        reactions = np.vectorize(comfort_reaction, otypes=[object])(a_w)
+        reactions = None
+        if seat_weighting not in NOT_COMFORT_WEIGHTINGS:
+            reactions = np.vectorize(comfort_reaction, otypes=[object])(a_w).tolist()
+        lowest = _parameters(seat_weighting).f1
+        duration = weighted.shape[-1] / fs
+        if duration < 1.0 / lowest:
+            warnings.warn(
+                f"{seat_channel}: the record ({duration:g} s) is shorter than one period of "
+                f"{seat_weighting}'s lower band limit {lowest:g} Hz ({1.0 / lowest:g} s): its "
+                "a_w (and the comfort reaction read from it) miss the lowest part of the band",
+                RidecastWarning,
+                stacklevel=2,
+            )
         summary["comfort"] = {
             "weighting": seat_weighting,
             "weighting_method": resolve_method(seat_weighting, fs),
@@ -1011,8 +1078,9 @@ def ride_summary(
                     a_w > VIBRATION_FREE * rms(data[seat_channel]), crest_factor(weighted), np.nan
                 )
             ),
-            "reaction": reactions.tolist(),
+            "reaction": reactions,
         }
+    lifting: dict[str, float] = {}
     for name, x in data.items():
         if name.endswith("_travel"):
             summary["suspension"][name] = {
@@ -1027,5 +1095,25 @@ def ride_summary(
                     coefficient = dynamic_load_coefficient(x, load)
                 except InputError as error:
                     raise InputError(f"static_tire_loads[{corner!r}]: {error}") from None
-                summary["tire"][name] = {"dynamic_load_coefficient": _plain(coefficient)}
+                lift_off = lift_off_fraction(x, load)
+                summary["tire"][name] = {
+                    "dynamic_load_coefficient": _plain(coefficient),
+                    "lift_off_fraction": _plain(lift_off),
+                }
+                if np.max(lift_off) > 0.0:
+                    lifting[corner] = float(np.max(lift_off))
+    if lifting:
+        warnings.warn(lift_off_warning(lifting), RidecastWarning, stacklevel=2)
     return summary
+
+
+def lift_off_warning(fractions: Mapping[str, float], prefix: str = "") -> str:
+    """The warning for tyres that would lift off: ``fractions`` maps each corner (or each
+    control law, with ``prefix="under "``) to the fraction of the samples
+    (:func:`lift_off_fraction`; the largest over realisations, or over the corners)."""
+    listed = ", ".join(f"{prefix}{name} {100.0 * share:.3g} %" for name, share in fractions.items())
+    return (
+        f"the tyres would lift off (total load below zero) in part of the samples ({listed}): "
+        "the linear model holds a tyre to the road in tension there, so those results are not "
+        "the car's; take a smoother road or a lower speed"
+    )

@@ -185,11 +185,16 @@ def _print_table(document: dict[str, Any], response: Any) -> None:
         print(
             f"seat (ISO 2631-1, {comfort['weighting']}): a_w = "
             f"{value(comfort['seat_weighted_rms']):.4g} m/s^2, VDV = "
-            f"{value(comfort['seat_vdv']):.4g} m/s^1.75 -> {reaction}"
+            f"{value(comfort['seat_vdv']):.4g} m/s^1.75"
+            + ("" if reaction is None else f" -> {reaction}")
         )
     tire = document.get("tire") or {}
     for name, entry in tire.items():
-        print(f"{name}: dynamic load coefficient {value(entry['dynamic_load_coefficient']):.4g}")
+        line = f"{name}: dynamic load coefficient {value(entry['dynamic_load_coefficient']):.4g}"
+        lift_off = value(entry["lift_off_fraction"])
+        if lift_off > 0.0:
+            line += f", lift-off in {100.0 * lift_off:.3g} % of the samples"
+        print(line)
 
 
 def run(args: argparse.Namespace, controller: Any = None) -> int:

@@ -84,6 +84,7 @@ COMPARISON_ROWS: dict[str, tuple[str, str]] = {
     "travel_max": ("suspension travel peak (max corner)", "m"),
     "tire_force_rms": ("dynamic tyre load RMS (max corner)", "N"),
     "dynamic_load_coefficient": ("dynamic load coefficient (max)", "-"),
+    "lift_off_fraction": ("tyre lift-off, share of samples (max)", "-"),
     "force_rms": ("actuator force RMS (max corner)", "N"),
     "force_peak": ("actuator force peak (max corner)", "N"),
     "energy_supplied": ("actuator energy supplied (sum)", "J"),
@@ -100,7 +101,7 @@ def comparison_metrics(response, weighting: str = "Wk") -> dict[str, float | Non
     weighted_rms`). Per-corner figures take the worst corner (travel, tyre load, force) or
     the mean (body acceleration); energies are summed over the actuators.
     """
-    from ridecast.metrics import peak, rms, weighted_rms
+    from ridecast.metrics import lift_off_fraction, peak, rms, weighted_rms
 
     channels = response.channels
     corners = [c[: -len("_actuator_force")] for c in channels if c.endswith("_actuator_force")]
@@ -125,6 +126,11 @@ def comparison_metrics(response, weighting: str = "Wk") -> dict[str, float | Non
     if all(load for load in loads):
         ratios = [t / load for t, load in zip(tire, loads, strict=True)]
         out["dynamic_load_coefficient"] = mean(np.max(ratios, axis=0))
+        lift_off = [
+            lift_off_fraction(response[f"{c}_tire_force"], load)
+            for c, load in zip(corners, loads, strict=True)
+        ]
+        out["lift_off_fraction"] = mean(np.max(lift_off, axis=0))
     dt = response.dt
     forces = [response[f"{c}_actuator_force"] for c in corners]
     powers = [response[f"{c}_actuator_power"] for c in corners]
@@ -146,7 +152,9 @@ def compare_controllers(
     """:func:`comparison_metrics` of each controller on the same road.
 
     ``controllers`` maps a label to a controller (a law or {corner: law});
-    ``options`` go to :func:`ridecast.control.simulate_controlled`.
+    ``options`` go to :func:`ridecast.control.simulate_controlled`. The row
+    ``lift_off_fraction`` says when a law lifts a tyre off the road (the ``compare``
+    command then warns, :func:`ridecast.metrics.lift_off_warning`).
     """
     from ridecast.control.simulation import simulate_controlled
 

@@ -181,7 +181,7 @@ def check_band(band: tuple[float, float], unbounded: bool = False) -> tuple[floa
         if not (0.0 <= lower < upper):  # NaN fails too
             raise InputError(f"band = {band!r}: must satisfy 0 <= lower < upper [cycles/m]")
     elif not (math.isfinite(lower) and math.isfinite(upper) and 0.0 < lower < upper):
-        raise InputError(f"band = {band!r}: must satisfy 0 < lower < upper [cycles/m]")
+        raise InputError(f"band = {band!r}: must be finite with 0 < lower < upper [cycles/m]")
     return lower, upper
 
 

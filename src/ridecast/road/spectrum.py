@@ -89,7 +89,12 @@ def resolve_gd0(road_class: str | None, gd0: float | None) -> float:
     roughness is set anywhere within (or outside) the band.
     """
     if gd0 is not None:
-        value = float(gd0)
+        try:
+            if isinstance(gd0, bool):
+                raise TypeError
+            value = float(gd0)
+        except (TypeError, ValueError):
+            raise InputError(f"gd0 = {gd0!r}: must be a positive finite number [m^3]") from None
         if not np.isfinite(value) or value <= 0.0:
             raise InputError(f"gd0 = {gd0!r}: must be a positive finite number [m^3]")
         return value
