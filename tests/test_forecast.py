@@ -507,6 +507,50 @@ def test_active_corners_decouple_exactly_too():
     assert max(defined) < 1e-4  # roll on identical tracks has no relative error (None)
 
 
+def test_a_law_runs_only_at_the_corners_the_rig_marks_active():
+    # A skyhook on the front corners only: the law given once must run there only, in the
+    # closed-loop forecast and in the --error reference. It had run at all four in both,
+    # whose agreement (1 %) hid a 24 % heave error against the car the rig measured.
+    from ridecast.control import parse_controller
+    from ridecast.models import full_car
+
+    law = parse_controller("skyhook:c_sky=2500")
+    vehicle = load_vehicle("wu2020")
+    inputs = road_wheel_inputs(vehicle, 20.0, 4.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=3)
+    front = {"front_left": law, "front_right": law}
+    car = {"full": full_car(vehicle, seat=True)}
+    records, runs = rig.virtual_rig_from_inputs(
+        vehicle, inputs, controllers=front, extra_models=car
+    )
+    truth = runs["full"]
+    assert fc.rig_laws(records, law) == front
+    reference = fc.direct_simulation(records, vehicle, controller=law)
+    for channel in ("heave_acc", "pitch_acc", "seat_acc"):  # one computation, two routes
+        np.testing.assert_allclose(reference[channel], truth[channel], rtol=0, atol=1e-9)
+    closed = fc.forecast(records, vehicle, "assembly", controller=law)
+    errors = fc.channel_errors(closed.channels, truth)
+    # the loop closed on the assembled car, exact but for the identified tyres (1e-5)
+    assert max(errors[c]["relative_rms_error"] for c in ("heave_acc", "pitch_acc")) < 1e-3
+
+
+def test_a_controlled_reference_needs_an_active_rig_or_assembly(paper_car_case):
+    # On a passive rig paper / naive / forces forecast the passive car: against a skyhook
+    # reference they had read 46 % heave error for their 9 %.
+    from ridecast.control import parse_controller
+
+    vehicle, records, _ = paper_car_case
+    law = parse_controller("skyhook:c_sky=2500")
+    with pytest.raises(InputError, match="the rig is passive, so the paper forecast"):
+        fc.forecast_error(records, vehicle, ("paper", "assembly"), controller=law)
+    errors = fc.forecast_error(records, vehicle, ("assembly",), controller=law)
+    assert errors["assembly"]["heave_acc"]["relative_rms_error"] < 0.01
+    # a "passive" law is a passive corner: marked so on the rig
+    passive = rig.virtual_rig_from_inputs(
+        vehicle, records_inputs(records), controller=parse_controller("passive")
+    )
+    assert not any(passive.corners[c].active for c in CORNERS)
+
+
 def test_cli_json_with_error(tmp_path, paper_car_case, capsys):
     import json
 

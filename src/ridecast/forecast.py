@@ -821,6 +821,17 @@ def _identified_vehicle(
     return vehicle.replace(corners=corners), residuals, identified, warnings
 
 
+def rig_laws(records: RigRecords, controller: Any) -> Any:
+    """The control law(s) of the full car for rig ``records``: one law runs at the corners
+    ``rig.toml`` declares active (``active = true``; the others were tested passive), or at
+    all four of a passive rig (a law to forecast); a {corner: law} dict is taken as given,
+    None as None."""
+    if controller is None or isinstance(controller, dict):
+        return controller
+    active = [c for c in CORNERS if records.corners[c].active]
+    return {c: controller for c in active} if active else controller
+
+
 def _assembly(
     records: RigRecords, vehicle: Vehicle, controller: Any = None
 ) -> tuple[dict[str, NDArray[np.float64]], dict]:
@@ -836,7 +847,8 @@ def _assembly(
     else:
         # The law is known: close the loop on the assembled car instead of replaying the
         # rig's actuator force.
-        outputs = simulate_model(model, records.time, road, velocity, controller=controller)
+        laws = rig_laws(records, controller)
+        outputs = simulate_model(model, records.time, road, velocity, controller=laws)
     details = {
         "identified_corners": identified,
         "model": model.name,
@@ -864,9 +876,10 @@ def forecast(
         One of :data:`METHODS`.
     controller
         ``assembly`` only: a control law (a :mod:`ridecast.control` law or {corner: law}):
-        the one the rig's active corners ran, or one to forecast on a passive rig. Given,
-        the assembled car is simulated in closed loop under it; not given, active corners
-        replay their rig force open loop (module docstring).
+        the one the rig's active corners ran (a single law runs at those corners only,
+        :func:`rig_laws`), or one to forecast on a passive rig (at all four). Given, the
+        assembled car is simulated in closed loop under it; not given, active corners replay
+        their rig force open loop (module docstring).
 
     Returns
     -------
@@ -906,8 +919,9 @@ def direct_simulation(
     """The reference: the full vehicle (8-DOF with a seat, else 7-DOF) simulated directly on
     the rig's road columns (the wheel inputs), from rest. Channels of :mod:`ridecast.models`.
 
-    With ``controller`` the full car runs the same control law at every corner
-    (:mod:`ridecast.control`).
+    With ``controller`` the full car runs it (:mod:`ridecast.control`) where
+    :func:`rig_laws` puts it: a single law at the rig's active corners, or at all four of a
+    passive rig.
     """
     from ridecast.models import full_car
     from ridecast.rig import road_velocity, simulate_model
@@ -921,9 +935,24 @@ def direct_simulation(
         )
     model = full_car(vehicle, seat=vehicle.seat is not None)
     road = records.road()
+    laws = rig_laws(records, controller)
     return simulate_model(
-        model, records.time, road, road_velocity(records.time, road), controller=controller
+        model, records.time, road, road_velocity(records.time, road), controller=laws
     )
+
+
+def check_error_reference(records: RigRecords, controller: Any, methods: Any) -> None:
+    """Refuse a controlled reference for a forecast of the passive car: on a passive rig
+    the methods other than ``assembly`` forecast the car the rig measured, whatever the law
+    (a skyhook reference had given ``paper`` 46 % heave error for its 9 %)."""
+    others = [m for m in ([methods] if isinstance(methods, str) else methods) if m != "assembly"]
+    passive = not any(records.corners[c].active for c in CORNERS)
+    if controller is not None and passive and others:
+        raise InputError(
+            f"controller: the rig is passive, so the {', '.join(others)} forecast is of the "
+            "passive car and cannot be compared with the car under a law; give the law to "
+            "--method assembly only (it closes the loop), or drop it"
+        )
 
 
 def channel_errors(
@@ -986,6 +1015,7 @@ def forecast_error(
     -------
     dict: method -> channel -> {relative_rms_error, peak_error, rms_forecast, rms_reference}.
     """
+    check_error_reference(records, controller, methods)
     if reference is None:
         reference = direct_simulation(records, vehicle, controller=controller)
     return {

@@ -1040,6 +1040,12 @@ def virtual_rig(
     )
     if controllers is None:
         controllers = {corner: controller for corner in CORNERS}
+    from ridecast.control.laws import Passive
+
+    # A passive "law" is a passive corner: tested passive, so marked active = false.
+    controllers = {
+        corner: None if isinstance(law, Passive) else law for corner, law in controllers.items()
+    }
     from ridecast.road.generate import random_generator
 
     rng = random_generator(seed)

@@ -32,9 +32,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--controller",
         metavar="SPEC",
-        help="assembly only: close the loop on the assembled car under this law (the one the "
-        "rig's active corners ran, or one to forecast on a passive rig); also used by the "
-        "--error reference",
+        help="assembly: close the loop on the assembled car under this law, at the corners "
+        "rig.toml marks active (the law they ran), or at all four of a passive rig (a law to "
+        "forecast); also the --error reference's law (other methods: an active rig only)",
     )
     p.add_argument("--resample", action="store_true", help="resample a non-uniform time base")
     p.add_argument(
@@ -126,6 +126,7 @@ def run(args: argparse.Namespace) -> int:
         "details": result.details,
     }
     if args.error:
+        fc.check_error_reference(records, controller, args.method)
         reference = fc.direct_simulation(records, vehicle, controller=controller)
         summary["error"] = fc.channel_errors(result.channels, reference)
     if args.out:
