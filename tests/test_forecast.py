@@ -634,6 +634,26 @@ def test_consistency_warnings_on_a_rig_sampled_too_coarsely_for_its_speed(paper_
     assert coarse_time_step(0.0088, 20.0) is None
 
 
+def test_consistency_warnings_on_offsets_and_slow_clocks(paper_car_case):
+    # Gravity left in the accelerations (a DC-coupled sensor) had given paper 9.9 m/s^2
+    # heave RMS for 0.82; a time column in ms read as s (a 0.2 Hz rig) a forecast without a
+    # word. Both are said; the clean records say nothing (their |mean| / RMS is below 0.05).
+    vehicle, records, _ = paper_car_case
+    corners = dict(records.corners)
+    corners["rear_left"] = dataclasses.replace(  # no force column: nothing else can tell
+        corners["rear_left"],
+        sprung_acc=records.corners["rear_left"].sprung_acc + 9.80665,
+        suspension_force=None,
+    )
+    lifted = dataclasses.replace(records, corners=corners)
+    warned = fc.consistency_warnings(lifted, vehicle)
+    assert len(warned) == 1 and warned[0].startswith("rear_left: sprung_acc has a mean of 9.8")
+    assert "(gravity left in?)" in warned[0]
+    slow = dataclasses.replace(records, time=records.time * 1000.0, speed=None)
+    warned = fc.consistency_warnings(slow, vehicle)
+    assert any(w.startswith("the rig is sampled at 0.2 Hz") and "in ms" in w for w in warned)
+
+
 def test_consistency_warnings_on_the_suspension_force(paper_car_case):
     # A freely guided sprung mass: F_s = m_s a_s. A flipped sign, or a force 20 % off
     # (friction, wrong units), is named; the noisy rig (2 % on each, 3 % apart) is not.

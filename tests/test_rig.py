@@ -233,6 +233,12 @@ def test_resample_refuses_gaps_and_down_sampling(rig_dir):
     meta.write_text(meta.read_text().replace("sample_rate = 200", "sample_rate = 100"))
     with pytest.raises(InputError, match=r"above rig\.toml sample_rate = 100 Hz"):
         rig.read_rig(rig_dir, resample=True)
+    # One corner logged at half the rate: said as such (it had been "a gap of 0.01 s after
+    # t = 8.04 s", the round-off of its regular step; a 101 Hz file had passed).
+    meta.write_text(re.sub(r"(?m)^sample_rate = .*\n", "", meta.read_text()))
+    path.write_text("\n".join(lines[:1] + lines[1::2]) + "\n")
+    with pytest.raises(InputError, match=r"front_left.csv, column time: sampled at 100 Hz, bel"):
+        rig.read_rig(rig_dir, resample=True)
 
 
 def test_clock_timestamps_are_read_from_the_first_sample(rig_dir, vehicle):
@@ -305,6 +311,17 @@ def test_missing_pieces(rig_dir, tmp_path):
     (rig_dir / "rig.toml").unlink()
     assert "rig.toml: missing" in _problems(rig_dir)
     assert "does not exist" in _problems(tmp_path / "nowhere")
+
+
+def test_two_corners_cannot_share_a_file(rig_dir):
+    # A copied [corners.*] table: the right corners read the left ones' records, and roll
+    # came out as 1e-16 rad/s^2 without a word.
+    text = (rig_dir / "rig.toml").read_text()
+    text = text.replace('file = "front_right.csv"', 'file = "front_left.csv"')
+    (rig_dir / "rig.toml").write_text(text)
+    assert "[corners.front_right] file = 'front_left.csv': the file of front_left too" in (
+        _problems(rig_dir)
+    )
 
 
 def test_bad_metadata(rig_dir):

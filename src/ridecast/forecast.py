@@ -262,6 +262,17 @@ KINEMATIC_CHECK_BAND = (1.0, 20.0)
 #: unit slip is a factor of 9.81 or 1000; 2 % noise on every channel moves it by under 1 %.
 KINEMATIC_CHECK_RATIO = 2.0
 
+#: Lowest rig sample rate [Hz] :func:`consistency_warnings` takes without a warning: a car's
+#: wheel hop (10-15 Hz) needs it, as the tyre fit does (a 0.2 Hz record is time in ms read
+#: as s).
+MIN_SAMPLE_RATE = 50.0
+
+#: |mean| / RMS about the mean of a rig acceleration above which :func:`consistency_warnings`
+#: warns. The mean acceleration is (v(T) - v(0)) / T, small for a mass vibrating about rest
+#: (wu2020's virtual rig on classes A-E at 5-35 m/s over 1-10 s: at most 0.12), so a larger
+#: one is an offset, e.g. gravity left in a DC-coupled accelerometer's signal (5-50).
+ACCELERATION_OFFSET_RATIO = 0.25
+
 
 def _band_pass(time: NDArray, band: tuple[float, float]) -> tuple[NDArray | None, float]:
     """The zero-phase band-pass of the record checks and fits: 2nd-order Butterworth
@@ -320,7 +331,10 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
       spline), which are equal (s = z_s - z_u), differ in RMS by more than a factor of
       :data:`KINEMATIC_CHECK_RATIO` in :data:`KINEMATIC_CHECK_BAND`, a unit slip (travel in
       mm read as m gives 1000; it made the assembly forecast 140 times too small, silently),
-      or are anti-correlated, a flipped travel sign.
+      or are anti-correlated, a flipped travel sign;
+    - a sample rate below :data:`MIN_SAMPLE_RATE` (time in ms read as s);
+    - an acceleration whose mean exceeds :data:`ACCELERATION_OFFSET_RATIO` of its RMS about
+      the mean (gravity left in: ``paper`` had read 9.9 m/s^2 heave RMS for 0.82).
     """
     from ridecast.models import corner_masses
     from ridecast.road.wheels import coarse_time_step, largest_time_step
@@ -345,6 +359,13 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
             "columns alias the road, and the --error reference, driven by the same columns, "
             "does not see it"
         )
+    rate = 1.0 / records.dt
+    if rate < MIN_SAMPLE_RATE:
+        warnings.append(
+            f"the rig is sampled at {rate:.3g} Hz, too slowly to resolve a car's wheel hop "
+            f"(10-15 Hz; at least {MIN_SAMPLE_RATE:g} Hz): is its time in ms read as s? "
+            '(declare time = "ms" under [corners.<corner>.units])'
+        )
     expected = corner_masses(vehicle)
     mismatch = {
         corner: (records.corners[corner].sprung_mass - expected[corner]) / expected[corner]
@@ -360,6 +381,18 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
         )
     for corner in CORNERS:
         record = records.corners[corner]
+        for name in ("sprung_acc", "unsprung_acc"):
+            values = getattr(record, name)
+            mean = float(np.mean(values))
+            spread = float(np.std(values))
+            if abs(mean) > ACCELERATION_OFFSET_RATIO * spread:
+                hint = " (gravity left in?)" if abs(abs(mean) - 9.80665) < 0.5 else ""
+                warnings.append(
+                    f"{corner}: {name} has a mean of {mean:.3g} m/s^2, {abs(mean) / spread:.3g} "
+                    f"times its RMS about the mean{hint}; a mass vibrating about rest has a "
+                    "mean acceleration near zero: remove the offset (the paper, naive and "
+                    "forces methods take it as body motion)"
+                )
         check = _kinematic_check(
             records.time, record.travel, record.sprung_acc - record.unsprung_acc
         )

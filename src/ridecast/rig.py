@@ -369,6 +369,7 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
                 f"{where}: [corners.{name}]: unknown corner (allowed: {', '.join(CORNERS)})"
             )
     parsed: dict[str, tuple[dict[str, Any], dict[str, NDArray[np.float64]]]] = {}
+    files: dict[Path, str] = {}
     for corner in CORNERS:
         table = corner_tables.get(corner)
         if not isinstance(table, dict):
@@ -378,6 +379,13 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
         if settings is None:
             continue
         path = directory / settings["file"]
+        first = files.setdefault(path.resolve(), corner)
+        if first != corner:  # a copied table: two corners, one record (roll read as 0)
+            problems.append(
+                f"{where}: [corners.{corner}] file = {settings['file']!r}: the file of "
+                f"{first} too; each corner needs its own record"
+            )
+            continue
         columns = _read_corner_csv(path, settings["units"], problems)
         if columns is not None:
             parsed[corner] = (settings, columns)
@@ -605,7 +613,8 @@ def _reference_corner(sizes: dict[str, int]) -> str:
 RESAMPLE_GAP = 2.0
 
 #: ``resample`` to a rate this much (relative) below the files' own is refused: linear
-#: interpolation is no anti-aliasing filter.
+#: interpolation is no anti-aliasing filter; so is one this much above a file's own (linear
+#: interpolation up smooths the content near that file's Nyquist frequency).
 RESAMPLE_RATE_TOLERANCE = 0.05
 
 
@@ -640,7 +649,17 @@ def _common_time_base(
             return start, np.zeros(0)
         for settings, columns in parsed.values():
             steps = np.diff(columns["time"])
-            if steps.size and steps.max() > RESAMPLE_GAP / rate:
+            file_rate = 1.0 / float(np.median(steps)) if steps.size else rate
+            if file_rate < rate / (1.0 + RESAMPLE_RATE_TOLERANCE):
+                # Before the gap test: a file's regular step is no gap (a 100 Hz corner among
+                # 200 Hz ones had been told of "a gap of 0.01 s" by round-off).
+                problems.append(
+                    f"{settings['file']}, column time: sampled at {file_rate:.6g} Hz, below the "
+                    f"common {rate:g} Hz: linear interpolation up to it would smooth the wheel "
+                    "hop (bring the corners to one rate with an interpolating filter first)"
+                )
+                continue
+            if steps.size and steps.max() > RESAMPLE_GAP / rate * (1.0 + 1e-6):
                 index = int(np.argmax(steps))
                 problems.append(
                     f"{settings['file']}, column time: a gap of {steps[index]:.6g} s after "
@@ -648,7 +667,6 @@ def _common_time_base(
                     f"{rate:g} Hz: resampling would invent the data across it (cut the record "
                     "there)"
                 )
-            file_rate = 1.0 / float(np.median(steps)) if steps.size else rate
             if file_rate > (1.0 + RESAMPLE_RATE_TOLERANCE) * rate:
                 problems.append(
                     f"{settings['file']}, column time: sampled at {file_rate:.6g} Hz, above "
