@@ -202,11 +202,20 @@ def test_claims_about_the_paper_are_computed_for_the_car():
     from ridecast.case_study import _frequency_agreement, planar_model
     from ridecast.vehicle import load_vehicle
 
-    wu2020 = {"full_heave_mode": 1.240, "front_quarter": 1.300, "rear_quarter": 1.100}
-    mpe2023 = {"full_heave_mode": 1.519, "front_quarter": 1.468, "rear_quarter": 1.595}
-    assert _frequency_agreement(wu2020).startswith("the natural frequencies agree")
-    assert "do not agree" in _frequency_agreement(mpe2023)
-    assert "1.52 / 1.2" in _frequency_agreement(mpe2023)
+    # The paper's "first natural frequency" of 1.2 Hz is wu2020's heave mode, not its first
+    # (roll, 1.04 Hz), and its quarter cars agree by the preset's choice of springs: said so.
+    wu2020 = {"full_heave_mode": 1.240, "full_pitch_mode": 1.065, "full_roll_mode": 1.037}
+    mpe2023 = {"full_heave_mode": 1.519, "full_pitch_mode": 1.9, "full_roll_mode": None}
+    wu2020 |= {"front_quarter": 1.300, "rear_quarter": 1.100}
+    mpe2023 |= {"front_quarter": 1.468, "rear_quarter": 1.595}
+    assert _frequency_agreement(wu2020) == (
+        "the full car's heave mode agrees (1.24 / 1.2 Hz), but it is not the first: roll is, "
+        'at 1.04 Hz (the paper says "first natural frequency"); the quarter cars\' 1.30 / '
+        "1.10 Hz match 1.3 / 1.1 by the preset's choice of springs"
+    )
+    assert _frequency_agreement(mpe2023).startswith(
+        "the full car's heave mode does not agree (1.52 / 1.2 Hz); the quarter"
+    )
     assert planar_model(load_vehicle("wu2020")) == "8-DOF"
     assert planar_model(load_vehicle("mpe2023")) == "7-DOF"
 

@@ -440,20 +440,31 @@ def planar_model(vehicle: Any) -> str:
 
 
 def _frequency_agreement(frequency_hz: dict[str, float | None]) -> str:
-    """Whether the car's Table 4 frequencies agree with the paper's (given to 0.1 Hz: within
-    0.05 Hz), said with the numbers."""
-    ours = {
-        "full": frequency_hz["full_heave_mode"],
-        "front_quarter": frequency_hz["front_quarter"],
-        "rear_quarter": frequency_hz["rear_quarter"],
-    }
+    """Whether the full car's heave mode agrees with the paper's "first natural frequency" of
+    1.2 Hz (given to 0.1 Hz: within 0.05 Hz), said with the numbers, with the lowest body
+    mode when it is another (the paper's "first" then is not ours), and the quarter cars'
+    frequencies, which the preset's springs were chosen to give (no test of the car)."""
+    heave = frequency_hz["full_heave_mode"]
     paper = PAPER_TABLE_4["frequency_hz"]
-    pairs = ", ".join(
-        f"{'n/a' if ours[k] is None else f'{ours[k]:.2f}'} / {paper[k]:g}" for k in paper
+    if heave is None:
+        return "the full car has no heave mode to compare with the paper's 1.2 Hz"
+    verdict = "agrees" if abs(heave - paper["full"]) <= 0.05 else "does not agree"
+    text = f"the full car's heave mode {verdict} ({heave:.2f} / {paper['full']:g} Hz)"
+    modes = {
+        name: frequency_hz[f"full_{name}_mode"]
+        for name in ("heave", "pitch", "roll")
+        if frequency_hz.get(f"full_{name}_mode") is not None
+    }
+    lowest = min(modes, key=modes.__getitem__)
+    if lowest != "heave":
+        text += (
+            f", but it is not the first: {lowest} is, at {modes[lowest]:.2f} Hz (the paper "
+            'says "first natural frequency")'
+        )
+    return (
+        f"{text}; the quarter cars' {frequency_hz['front_quarter']:.2f} / "
+        f"{frequency_hz['rear_quarter']:.2f} Hz match 1.3 / 1.1 by the preset's choice of springs"
     )
-    agree = all(ours[k] is not None and abs(ours[k] - paper[k]) <= 0.05 for k in paper)
-    verdict = "agree" if agree else "do not agree"
-    return f"the natural frequencies {verdict} (full heave, front, rear quarter: {pairs} Hz)"
 
 
 def _errata(report: Any, forecasts: dict, frequency_hz: dict[str, float | None]) -> list[str]:
