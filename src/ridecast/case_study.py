@@ -23,7 +23,8 @@ README erratum 9), all in :class:`CaseStudyConfig`:
   quarter suspension can be controlled from 200 to 2000 N"): |F| <= 2000 N and a 200 N dead
   band (:class:`ridecast.control.Actuator`);
 - the paper's tables are reproduced in form, the paper's own values printed beside ours:
-  the natural frequencies agree, many other entries do not (README erratum 9 lists which).
+  the heave mode agrees with the paper's 1.2 Hz, many other entries do not (README erratum
+  9 lists which).
   Ours cannot match digit for digit: the paper's accelerations (std 5-8 m/s^2) are far
   above what any passenger car shows on a class C road at road speeds (about 1 m/s^2).
 
