@@ -190,6 +190,12 @@ def test_batch_equals_one_realisation_after_another(method):
         "C", 20.0, DX, realizations=70, seed=np.random.default_rng(3), **options
     )
     rng = np.random.default_rng(3)
+    done = []  # the progress callback: fractions of the batch, rising to 1
+    again = iso8608_profiles(
+        "C", 20.0, DX, realizations=70, seed=3, progress=done.append, **options
+    )
+    np.testing.assert_array_equal(again.left, batch.left)
+    assert done[-1] == 1.0 and np.all(np.diff(done) > 0) and len(done) >= 3
     for r in range(70):
         single = iso8608_profile("C", 20.0, DX, seed=rng, **options)
         for name in ("left", "right", "left_lateral", "right_lateral"):

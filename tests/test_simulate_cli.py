@@ -235,7 +235,10 @@ def test_unknown_model_is_rejected_by_the_parser():
 def test_progress_line_on_long_runs(capsys, monkeypatch):
     monkeypatch.setattr(command, "PROGRESS_SAMPLES", 1000)
     assert run(["--model", "quarter", "--road", "iso8608:C", "--seed", "1", "--duration", "1"]) == 0
-    assert "100%" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    # the road's generation has its own bar (it had taken 6 of a silent 27 s at 500 roads)
+    assert "road [####################] 100%" in err
+    assert "simulating [####################] 100%" in err
 
 
 def test_controller_hook_routes_to_the_control_module(monkeypatch, wu2020):

@@ -365,7 +365,7 @@ def _as_array(values: ArrayLike, field: str, what: str = "numbers") -> NDArray[n
     if array.dtype.kind in "USV":
         raise InputError(f"{field} = {_show(values)}: must be {what}, not text")
     try:
-        return array.astype(float)
+        return array.astype(float, copy=False)  # a float64 array (or view) as it is
     except (TypeError, ValueError):
         raise InputError(f"{field} = {_show(values)}: must be {what}") from None
 
@@ -484,18 +484,27 @@ def weight_signal(
 
 def rms(x: ArrayLike) -> NDArray[np.float64]:
     """Root mean square along the last axis, sqrt(mean(x^2)) [unit of x]."""
-    x = _as_signal(x)
-    return np.sqrt(np.mean(x * x, axis=-1))
+    return _rms(_as_signal(x))
 
 
 def peak(x: ArrayLike) -> NDArray[np.float64]:
     """Peak value max|x| along the last axis [unit of x]."""
-    return np.max(np.abs(_as_signal(x)), axis=-1)
+    return _peak(_as_signal(x))
 
 
 def std(x: ArrayLike) -> NDArray[np.float64]:
     """Population standard deviation (ddof = 0) along the last axis [unit of x]."""
     return np.std(_as_signal(x), axis=-1)
+
+
+def _rms(x: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`rms` of a checked signal (:func:`_as_signal`)."""
+    return np.sqrt(np.einsum("...i,...i->...", x, x) / x.shape[-1])
+
+
+def _peak(x: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`peak` of a checked signal: the larger of max x and -min x (no |x| copy)."""
+    return np.maximum(np.max(x, axis=-1), -np.min(x, axis=-1))
 
 
 def crest_factor(x: ArrayLike) -> NDArray[np.float64]:
@@ -1042,7 +1051,11 @@ def ride_summary(
         )
     summary: dict[str, Any] = {
         "metrics": {
-            name: {"rms": _plain(rms(x)), "peak": _plain(peak(x)), "std": _plain(std(x))}
+            name: {
+                "rms": _plain(_rms(x)),
+                "peak": _plain(_peak(x)),
+                "std": _plain(np.std(x, axis=-1)),
+            }
             for name, x in data.items()
         },
         "comfort": None,
@@ -1084,8 +1097,8 @@ def ride_summary(
     for name, x in data.items():
         if name.endswith("_travel"):
             summary["suspension"][name] = {
-                "travel_rms": _plain(travel_rms(x)),
-                "travel_max": _plain(travel_max(x)),
+                "travel_rms": summary["metrics"][name]["rms"],
+                "travel_max": summary["metrics"][name]["peak"],
             }
         if name.endswith("_tire_force") and static_tire_loads:
             corner = name[: -len("_tire_force")]

@@ -202,9 +202,9 @@ def used_seed(args: argparse.Namespace) -> int | None:
     return DEFAULT_SEED if args.seed is None else args.seed
 
 
-def road_inputs(args: argparse.Namespace, vehicle: Any):
+def road_inputs(args: argparse.Namespace, vehicle: Any, progress: Any = None):
     """Wheel inputs for the options of :func:`add_road_options` (a batch for several
-    realisations; :func:`ridecast.road.road_wheel_inputs`)."""
+    realisations; :func:`ridecast.road.road_wheel_inputs`, ``progress`` passed on)."""
     from ridecast.road import road_wheel_inputs
 
     return road_wheel_inputs(
@@ -217,6 +217,7 @@ def road_inputs(args: argparse.Namespace, vehicle: Any):
         seed=args.seed,
         realizations=getattr(args, "realizations", 1),
         lateral_class=getattr(args, "lateral_road", None),
+        progress=progress,
     )
 
 

@@ -209,11 +209,17 @@ def run(args: argparse.Namespace, controller: Any = None) -> int:
 
         controller = parse_controller(spec)  # before the road: bad specs fail fast
     model = build_model(args)
+    threshold = PROGRESS_SAMPLES if controller is None else CONTROLLED_PROGRESS_SAMPLES
+    samples = args.realizations * (args.duration / args.dt + 1)  # the road's, as the run's
     progress = None
     try:  # out of memory: the command line's own message (ridecast.cli.main)
-        inputs = road_inputs(args, model.vehicle)
+        if not args.json and args.road_file is None and samples > PROGRESS_SAMPLES:
+            progress = Progress("road")
+        inputs = road_inputs(args, model.vehicle, progress)
+        if progress is not None:
+            progress.close()
+            progress = None
         warn_unused_lateral(inputs, model, "simulate")
-        threshold = PROGRESS_SAMPLES if controller is None else CONTROLLED_PROGRESS_SAMPLES
         if not args.json and inputs.vertical.size // 4 > threshold:
             progress = Progress()
         response = run_simulation(model, inputs, controller=controller, progress=progress)

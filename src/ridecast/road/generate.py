@@ -77,6 +77,7 @@ from __future__ import annotations
 import functools
 import math
 import os
+from collections.abc import Callable
 from typing import Any, Literal
 
 import numpy as np
@@ -545,12 +546,14 @@ def iso8608_profiles(
     gd0: float | None = None,
     waviness: float = 2.0,
     method: Method = "harmonic",
+    progress: Callable[[float], Any] | None = None,
 ) -> RoadProfile:
     """A batch of random ISO 8608 roads: arrays of shape (realizations, n_points).
 
-    Same parameters as :func:`iso8608_profile`, plus ``realizations``. Realisation r draws
-    its random numbers after realisation r - 1 from the same generator, so realisation 0 of
-    a batch equals :func:`iso8608_profile` with the same seed.
+    Same parameters as :func:`iso8608_profile`, plus ``realizations`` and ``progress``
+    (called with the fraction of the realisations done, 0..1]). Realisation r draws its
+    random numbers after realisation r - 1 from the same generator, so realisation 0 of a
+    batch equals :func:`iso8608_profile` with the same seed.
     """
     if isinstance(realizations, bool) or int(realizations) != realizations or realizations < 1:
         raise InputError(f"realizations = {realizations!r}: must be a positive integer")
@@ -613,6 +616,8 @@ def iso8608_profiles(
             for t, values in enumerate(coefficients):
                 period, bins = setups[t // 2][:2]
                 tracks[t, r0:r1] = _synthesise(values, bins, period, dx, n_points)
+            if progress is not None:
+                progress(r1 / realizations)
     else:
         for r in range(realizations):
             generators = _level_generators(rng, len(levels))
@@ -621,6 +626,8 @@ def iso8608_profiles(
                     generators[j], 1, n_points, dx, band, height, w, correlation, track_width
                 )
                 tracks[2 * j, r], tracks[2 * j + 1, r] = pair[0][0], pair[1][0]
+            if progress is not None:
+                progress((r + 1) / realizations)
     distance = np.arange(n_points) * dx
     name = road_class.upper() if isinstance(road_class, str) else "custom"
     description = (

@@ -21,6 +21,7 @@ wavelength of interest) if a smoother velocity is wanted.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from numbers import Real
 from typing import Any
@@ -390,6 +391,7 @@ def road_wheel_inputs(
     seed: int | None = None,
     realizations: int = 1,
     lateral_class: str | None = None,
+    progress: Callable[[float], Any] | None = None,
 ) -> WheelInputs:
     """The wheel inputs of ``vehicle`` at ``speed`` on a road given as ``"iso8608:CLASS"``
     (generated, seeded) or as a road file: what ``ridecast simulate``, ``compare``, ``rig``
@@ -419,6 +421,8 @@ def road_wheel_inputs(
         Independent generated roads (a batch), >= 1; 1 for a road file.
     lateral_class
         Class of the lateral roughness of a generated road (None: vertical only).
+    progress
+        Called with the fraction of the generated roads done (0..1]).
     """
     from ridecast.road.generate import iso8608_profiles
     from ridecast.road.profile import read_road_csv
@@ -454,6 +458,7 @@ def road_wheel_inputs(
         track_width=vehicle.track_width,
         seed=seed,
         lateral_class=lateral_class,
+        progress=progress,
     )
     if realizations == 1:
         profile = profile.realization(0)
