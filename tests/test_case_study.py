@@ -142,6 +142,13 @@ def test_bad_settings_fail_before_any_work(tmp_path):
     with pytest.raises(InputError, match="cannot create"):
         cs.prepare_directory(tmp_path / "file" / "out")
     assert cs.check_config(SHORT) == []
+    # 40 m/s at the 5 ms step aliases the road (rig and simulate refuse it; case-study ran)
+    fast = cs.check_config(cs.CaseStudyConfig(speed=40.0))
+    assert fast == [
+        "speed = 40.0: at 40.0 m/s the wheels move 0.2 m per step, more than half the shortest "
+        "road wavelength (0.353 m); give dt <= 0.00442 s (--dt)"
+    ]
+    assert cs.check_config(cs.CaseStudyConfig(speed=40.0, dt=0.004)) == []
     # The command line: bad settings fail before the output directory is made.
     from ridecast.cli import case_study as cli
 
@@ -234,3 +241,35 @@ def test_an_existing_directory_that_cannot_be_written_fails_before_the_run(tmp_p
 
     with pytest.raises(InputError, match="cannot write in it"):
         cs.prepare_directory(tmp_path)
+
+
+def test_every_body_dof_gets_its_own_mode():
+    # wu2020 with 24 / 20 kN/m springs couples heave and pitch (shares 0.46 / 0.46 and
+    # 0.44 / 0.53): both modes were "pitch" by their dominant DOF, none "heave", and the
+    # case study ended in KeyError: 'heave'. Each DOF now takes the mode with its largest
+    # share, one mode each.
+    import dataclasses
+
+    from ridecast import modal
+    from ridecast.case_study import body_mode_frequencies
+    from ridecast.models import full_car
+    from ridecast.vehicle import load_vehicle
+
+    car = load_vehicle("wu2020")
+    springs = {"front_left": 24e3, "front_right": 24e3, "rear_left": 20e3, "rear_right": 20e3}
+    stiff = car.replace(
+        corners={
+            c: dataclasses.replace(s, spring_stiffness=springs[c]) for c, s in car.corners.items()
+        }
+    )
+    modes = modal.modes(full_car(stiff, seat=True))
+    assert sorted(m.dominant_dof for m in modes[:3]) == ["pitch", "pitch", "roll"]
+    found = body_mode_frequencies(modes)
+    by_frequency = {round(m.undamped_frequency_hz, 3): m for m in modes[:3]}
+    assert set(found) == {"heave", "pitch", "roll"}
+    assert by_frequency[round(found["heave"], 3)].energy_share["heave"] > 0.4
+    assert by_frequency[round(found["pitch"], 3)].energy_share["pitch"] > 0.5
+    assert len({found["heave"], found["pitch"], found["roll"]}) == 3
+    assert body_mode_frequencies(modal.modes(full_car(car, seat=True)))["heave"] == (
+        pytest.approx(1.2405, abs=1e-4)
+    )

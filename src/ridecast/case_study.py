@@ -160,8 +160,9 @@ def check_config(config: CaseStudyConfig) -> list[str]:
     """Every problem with the settings, found before any work (empty list: all good).
 
     speed > 0 [m/s], duration >= 2 s (the PSD at 1 Hz needs two periods), 0 < dt < 0.05 s
-    (Table 3 reads the PSD at 10 Hz: sample rate above 20 Hz), noise >= 0 (relative RMS);
-    all finite.
+    (Table 3 reads the PSD at 10 Hz: sample rate above 20 Hz) and fine enough for the speed
+    (:func:`ridecast.road.wheels.coarse_time_step`, as ``rig`` and ``simulate`` check: at 40
+    m/s the road was aliased without a word), noise >= 0 (relative RMS); all finite.
     """
 
     def finite(value: Any) -> bool:
@@ -179,6 +180,15 @@ def check_config(config: CaseStudyConfig) -> list[str]:
             f"dt = {config.dt!r}: must be a finite number in (0, 0.05) s (Table 3 reads the "
             "PSD at 10 Hz: sample rate above 20 Hz)"
         )
+    if not problems:  # the check of ridecast rig and simulate, at the case study's dt
+        from ridecast.road.wheels import coarse_time_step, largest_time_step
+
+        coarse = coarse_time_step(config.dt, config.speed)
+        if coarse is not None:
+            problems.append(
+                f"speed = {config.speed!r}: {coarse}; give dt <= "
+                f"{largest_time_step(config.speed):.3g} s (--dt)"
+            )
     if not (finite(config.noise) and config.noise >= 0):
         problems.append(f"noise = {config.noise!r}: must be a finite number >= 0 (relative RMS)")
     for name in ("seed", "noise_seed"):
@@ -392,12 +402,9 @@ def _tables(vehicle: Any, full: dict, rigs: dict, fs: float) -> dict[str, Any]:
     # and the PSD there. The full car's three channels (vertical, pitch, roll) are all read
     # at its heave mode, as the paper's single full-car column (1.2 Hz) is, not at the pitch
     # and roll modes; each quarter car at its own mode. The keys say so.
-    full_modes = [m for m in modal.modes(full_car(vehicle, seat=vehicle.seat is not None))]
-    body_modes = {
-        m.dominant_dof: m.undamped_frequency_hz
-        for m in full_modes
-        if m.dominant_dof in ("heave", "pitch", "roll")
-    }
+    body_modes = body_mode_frequencies(
+        modal.modes(full_car(vehicle, seat=vehicle.seat is not None))
+    )
     quarter = {}
     for axle, corner in (("front", "front_left"), ("rear", "rear_left")):
         modes = modal.modes(quarter_car(vehicle, corner))
@@ -438,6 +445,30 @@ def _tables(vehicle: Any, full: dict, rigs: dict, fs: float) -> dict[str, Any]:
 def planar_model(vehicle: Any) -> str:
     """The direct full car's name: 8-DOF with a seat, 7-DOF without."""
     return "8-DOF" if vehicle.seat is not None else "7-DOF"
+
+
+def body_mode_frequencies(modes: list[Any]) -> dict[str, float]:
+    """Undamped frequency [Hz] of the body's heave, pitch and roll modes: each DOF gets the
+    mode with the largest share of it in its kinetic energy (``Mode.energy_share``), one
+    mode per DOF, the largest shares first. By the dominant DOF alone a stiffer-sprung
+    wu2020 (24 / 20 kN/m) had two "pitch" modes and no heave mode (case-study ended in a
+    KeyError)."""
+    candidates = sorted(
+        (
+            (m.energy_share.get(dof, 0.0), dof, index)
+            for index, m in enumerate(modes)
+            if m.undamped_frequency_hz
+            for dof in ("heave", "pitch", "roll")
+        ),
+        reverse=True,
+    )
+    frequencies: dict[str, float] = {}
+    taken: set[int] = set()
+    for share, dof, index in candidates:
+        if share > 0.0 and dof not in frequencies and index not in taken:
+            frequencies[dof] = modes[index].undamped_frequency_hz
+            taken.add(index)
+    return frequencies
 
 
 def _frequency_agreement(frequency_hz: dict[str, float | None]) -> str:

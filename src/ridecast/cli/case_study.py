@@ -31,6 +31,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print the results as JSON (no progress)")
     p.add_argument("--duration", type=float, default=10.0, help="record length [s] (default 10)")
     p.add_argument("--speed", type=float, default=20.0, help="speed [m/s] (default 20)")
+    p.add_argument(
+        "--dt",
+        type=float,
+        default=0.005,
+        help="sample interval of the rig and the full car [s] (default 0.005; at most "
+        "0.177 m of road per step, 0.00883 s at 20 m/s)",
+    )
     p.add_argument("--seed", type=int, default=2020, help="road seed (default 2020)")
     p.add_argument("--vehicle", default="wu2020", help="preset or TOML file (default wu2020)")
     p.add_argument(
@@ -57,6 +64,7 @@ def run(args: argparse.Namespace) -> int:
         vehicle=args.vehicle,
         speed=args.speed,
         duration=args.duration,
+        dt=args.dt,
         seed=args.seed,
         controller=args.controller,
         noise=args.noise,
