@@ -50,9 +50,9 @@ def test_bad_input_exits_2_with_a_message(argv, capsys):
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        # A file the command writes in a folder that does not exist (the road is written
-        # after it is generated; the OSError becomes a message).
-        (["road", "--class", "C", "--seed", "1", "--out", "/nonexistent/x.csv"], "No such file"),
+        # A file the command writes in a folder that does not exist: said before the road
+        # is generated.
+        (["road", "--class", "C", "--seed", "1", "--out", "/nonexistent/x.csv"], "no folder"),
         # A plot format matplotlib cannot write: refused before the road is generated.
         (["road", "--class", "C", "--seed", "1", "--plot", "p.txt"], "must end in one of"),
         # 1e10 samples (10 s at 1 ns) need ~3.7 TB: refused before the run (at 1e-7 s, on a
@@ -91,3 +91,41 @@ def test_memory_check_counts_what_each_command_holds(monkeypatch):
     assert options.check_road_options(simulate_args) == []
     problems = compare._check(compare_args)
     assert len(problems) == 1 and "GB available" in problems[0]
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["simulate", "--road", "iso8608:C", "--out", "{folder}/r.csv"],
+        ["road", "--class", "C", "--out", "{folder}/r.csv"],
+        ["road", "--class", "C", "--plot", "{folder}/r.png"],
+        ["rig", "--road", "iso8608:C", "--out", "{folder}/rig"],
+    ],
+)
+def test_an_unwritable_out_fails_before_the_run(argv, tmp_path, monkeypatch, capsys):
+    # /sys or a read-only folder: the run took its time and then failed (200 realisations:
+    # 4 s, no table). The probe is a temporary file, faked to fail here (the tests may run
+    # as root, whom chmod does not stop).
+    import tempfile
+
+    from ridecast import files
+
+    def refuse(*args, **kwargs):
+        raise PermissionError(13, "Permission denied")
+
+    work = []
+    monkeypatch.setattr(tempfile, "TemporaryFile", refuse)
+    monkeypatch.setattr(files.tempfile, "TemporaryFile", refuse)
+    import ridecast.road
+
+    monkeypatch.setattr(ridecast.road, "road_wheel_inputs", lambda *a, **k: work.append(1))
+    monkeypatch.setattr(ridecast.road, "iso8608_profile", lambda *a, **k: work.append(1))
+    argv = [a.format(folder=tmp_path) for a in argv]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "Permission denied" in err and "Traceback" not in err and work == []
+
+
+def test_forecast_out_must_be_a_csv_file(tmp_path, capsys):
+    assert main(["forecast", str(tmp_path), "--out", str(tmp_path / "f.txt")]) == 2
+    assert "the file name must end in .csv" in capsys.readouterr().err

@@ -282,3 +282,18 @@ def test_tyres_lifting_off_are_said(capsys):
     assert run([*argv[:3], "iso8608:B", *argv[4:]]) == 0
     captured = capsys.readouterr()
     assert "lift off" not in captured.err and "lift-off" not in captured.out
+
+
+def test_netcdf_without_xarray_fails_before_the_run(tmp_path, monkeypatch, capsys):
+    # Without xarray the run went to its end, then exited 2 with nothing printed or written.
+    import ridecast.road
+    import ridecast.simulate
+    from ridecast.errors import InputError
+
+    def missing():
+        raise InputError("NetCDF files need xarray and netCDF4: pip install 'ridecast[io]'")
+
+    monkeypatch.setattr(ridecast.simulate, "_xarray", missing)
+    monkeypatch.setattr(ridecast.road, "road_wheel_inputs", lambda *a, **k: pytest.fail("ran"))
+    assert run(["--road", "iso8608:C", "--out", str(tmp_path / "r.nc")]) == 2
+    assert "ridecast[io]" in capsys.readouterr().err

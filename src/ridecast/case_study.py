@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 
 from ridecast.errors import InputError
+from ridecast.files import prepare_directory
 from ridecast.vehicle import PAPER_CORNER_INDEX
 
 #: The paper's Table 1 (m/s^2): quarter suspensions No. 1 and 2, Ref. 2 vs the paper.
@@ -196,25 +197,6 @@ def check_config(config: CaseStudyConfig) -> list[str]:
         if not (isinstance(value, int) and not isinstance(value, bool) and value >= 0):
             problems.append(f"{name} = {value!r}: must be an integer >= 0")
     return problems
-
-
-def prepare_directory(directory: str | Path) -> Path:
-    """Create the output directory (and parents) now and check that files can be written in
-    it, so that a bad ``--out`` fails before the run rather than after it."""
-    import tempfile
-
-    directory = Path(directory)
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise InputError(f"--out {str(directory)!r}: cannot create ({error})") from None
-    try:
-        with tempfile.TemporaryFile(dir=directory):
-            pass
-    except OSError as error:
-        reason = error.strerror or error
-        raise InputError(f"--out {str(directory)!r}: cannot write in it ({reason})") from None
-    return directory
 
 
 def run_case_study(

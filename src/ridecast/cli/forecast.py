@@ -95,6 +95,11 @@ def run(args: argparse.Namespace) -> int:
     from ridecast.rig import read_rig
 
     if args.out:
+        from ridecast.files import output_file_problems
+
+        problems = output_file_problems(args.out, "--out", (".csv",))
+        if problems:
+            raise InputError(problems)
         out, rig_directory = Path(args.out).resolve(), Path(args.directory).resolve()
         if out.exists() and rig_directory in out.parents:
             raise InputError(

@@ -61,6 +61,9 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("\n  ".join(problems))
     rig.check_overwritable(args.out)
     vehicle = load_vehicle(args.vehicle, "rig")
+    from ridecast.files import prepare_directory
+
+    prepare_directory(args.out)  # a bad --out fails now, not after the run
     controller = None
     if args.controller:
         from ridecast.control import parse_controller

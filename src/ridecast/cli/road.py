@@ -98,6 +98,7 @@ def run(args: argparse.Namespace) -> int:
     import sys
 
     from ridecast.errors import InputError
+    from ridecast.files import output_file_problems
     from ridecast.road import RoadProfile, iso8608_profile, plot_psd, road_summary
     from ridecast.road.spectrum import check_road_class, resolve_gd0
 
@@ -105,6 +106,11 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(
             f"--plot {args.plot}: the file name must end in one of {', '.join(PLOT_FORMATS)}"
         )
+    problems = [] if args.plot is None else output_file_problems(args.plot, "--plot")
+    if args.out is not None:
+        problems += output_file_problems(args.out, "--out", (".csv",))
+    if problems:  # before the road is made, not after
+        raise InputError(problems)
     if args.input:
         given = [
             name

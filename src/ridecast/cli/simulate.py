@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from typing import Any
 
@@ -62,13 +61,19 @@ def register(subparsers) -> None:
 
 
 def _check(args: argparse.Namespace) -> list[str]:
+    from ridecast.errors import InputError
+    from ridecast.files import output_file_problems
+
     problems = check_road_options(args)
-    if args.out is not None:
-        if not args.out.lower().endswith((".csv", ".nc")):
-            problems.append(f"--out {args.out!r}: the file name must end in .csv or .nc")
-        folder = os.path.dirname(os.path.abspath(args.out))
-        if not os.path.isdir(folder):  # found before the run, not after it
-            problems.append(f"--out {args.out!r}: no folder {folder}")
+    if args.out is not None:  # found before the run, not after it
+        problems += output_file_problems(args.out, "--out", (".csv", ".nc"))
+        if args.out.lower().endswith(".nc"):
+            from ridecast.simulate import _xarray
+
+            try:
+                _xarray()
+            except InputError as error:
+                problems.append(f"--out {args.out!r}: {error}")
     return problems
 
 

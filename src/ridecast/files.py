@@ -1,0 +1,56 @@
+"""Output paths checked before the work that fills them: a bad ``--out`` fails at once, not
+after a run of minutes whose results it then loses."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+from ridecast.errors import InputError
+
+
+def _write_probe(folder: Path) -> str | None:
+    """Why no file can be made in ``folder`` (None: one can). A temporary file is made and
+    removed: permissions alone do not tell (root may write anywhere but in /proc or a
+    read-only file system)."""
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as error:
+        return str(error.strerror or error)
+    return None
+
+
+def prepare_directory(directory: str | Path, option: str = "--out") -> Path:
+    """Create ``directory`` (and parents) now and check that files can be written in it."""
+    directory = Path(directory)
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise InputError(f"{option} {str(directory)!r}: cannot create ({error})") from None
+    reason = _write_probe(directory)
+    if reason is not None:
+        raise InputError(f"{option} {str(directory)!r}: cannot write in it ({reason})")
+    return directory
+
+
+def output_file_problems(
+    path: str, option: str = "--out", extensions: tuple[str, ...] | None = None
+) -> list[str]:
+    """What stops ``path`` from being written (empty: nothing): a name without one of
+    ``extensions`` (lower case, with the dot), a folder that does not exist or takes no
+    files, an existing directory of that name."""
+    problems = []
+    if extensions is not None and not path.lower().endswith(extensions):
+        problems.append(f"{option} {path!r}: the file name must end in {' or '.join(extensions)}")
+    folder = Path(os.path.abspath(path)).parent
+    if not folder.is_dir():
+        problems.append(f"{option} {path!r}: no folder {folder}")
+    elif os.path.isdir(path):
+        problems.append(f"{option} {path!r}: is a directory")
+    else:
+        reason = _write_probe(folder)
+        if reason is not None:
+            problems.append(f"{option} {path!r}: cannot write in {folder} ({reason})")
+    return problems
