@@ -488,3 +488,21 @@ def test_road_velocity_takes_batches_along_the_last_axis():
         np.testing.assert_allclose(batched[index], spline_rate(time, values[index]), rtol=1e-12)
     # Two samples: the straight line's slope.
     assert spline_rate([0.0, 2.0], [1.0, 5.0]) == pytest.approx([2.0, 2.0])
+
+
+def test_an_unstable_law_on_the_rig_names_its_models_and_corners_once(vehicle):
+    # The rig's block of models had been "block", its corners "front_left:front_left, ...,
+    # full8:rear_right" (12 names for 4 corners) in case-study's error.
+    from ridecast.control import parse_controller
+    from ridecast.models import full_car
+
+    law = parse_controller("groundhook:c_ground=20000")  # unstable on wu2020 (c > 14 kN s/m)
+    inputs = road_wheel_inputs(vehicle, 20.0, 1.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=3)
+    with pytest.raises(InputError) as info:
+        rig.virtual_rig_from_inputs(
+            vehicle, inputs, controller=law, extra_models={"full8": full_car(vehicle, seat=True)}
+        )
+    text = str(info.value)
+    assert "on the block of quarter front_left, quarter front_right, quarter rear_left, " in text
+    assert "quarter rear_right, full8: the closed loop is unstable" in text
+    assert "give f_max at front_left, front_right, rear_left, rear_right: a force limit" in text

@@ -839,8 +839,11 @@ def block_model(parts: dict[str, Any]) -> Any:
                 road=rename(prefix, spec.road),
                 road_velocity=rename(prefix, spec.road_velocity),
             )
+    described = (
+        prefix if prefix == m.name else f"{m.name} {prefix}" for prefix, m in parts.items()
+    )
     return LinearModel(
-        name="block",
+        name=f"the block of {', '.join(described)}",
         vehicle=models[0].vehicle,
         dofs=[f"{p}:{d}" for p, m in parts.items() for d in m.dofs],
         mass_matrix=block_diag(*(m.mass_matrix for m in models)),

@@ -321,8 +321,15 @@ def _check_stability(the_plant: Plant, laws: Feedback, controller: Controller) -
     )
     unbounded = active & ~np.isfinite(laws.f_max[:, 0])
     if np.any(unbounded):
-        corners = ", ".join(c for c, u in zip(the_plant.corners, unbounded, strict=True) if u)
-        raise InputError(f"{text}; f_max at {corners} would bound it, at most")
+        # a block model's corners are "<model>:<corner>": the corners once each
+        named = [
+            c.rpartition(":")[2] for c, u in zip(the_plant.corners, unbounded, strict=True) if u
+        ]
+        corners = ", ".join(dict.fromkeys(named))
+        raise InputError(
+            f"{text}; or give f_max at {corners}: a force limit bounds the response of a "
+            "loop that stays unstable (a warning then, not this error)"
+        )
     warnings.warn(
         f"{text}; only the force limit f_max bounds the response", RidecastWarning, stacklevel=3
     )
