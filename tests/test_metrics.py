@@ -426,10 +426,13 @@ def test_ride_summary_warns_of_tyres_lifting_off():
         tire = metrics.ride_summary(lifting, FS, static_tire_loads=loads)["tire"]
     assert tire["front_left_tire_force"]["lift_off_fraction"] == pytest.approx(1 / 3, abs=2e-3)
     assert tire["rear_left_tire_force"]["lift_off_fraction"] == 0.0
+    # Rare load peaks (here 1 % of the samples, the threshold) are reported, not warned of.
+    peaks = np.where(np.arange(3000) % 200 == 0, -5000.0, 0.0)
+    peaks[1::200] = -4500.0
     quiet = metrics.ride_summary(
-        {"front_left_tire_force": heave}, FS, static_tire_loads={"front_left": 4000.0}
+        {"front_left_tire_force": peaks}, FS, static_tire_loads={"front_left": 4000.0}
     )
-    assert quiet["tire"]["front_left_tire_force"]["lift_off_fraction"] == 0.0
+    assert quiet["tire"]["front_left_tire_force"]["lift_off_fraction"] == 0.01
 
 
 def test_ride_summary_comfort_caveats():

@@ -239,6 +239,9 @@ def test_progress_line_on_long_runs(capsys, monkeypatch):
     # the road's generation has its own bar (it had taken 6 of a silent 27 s at 500 roads)
     assert "road [####################] 100%" in err
     assert "simulating [####################] 100%" in err
+    # stderr is no terminal here: a line per 25 %, no carriage returns (a log had one
+    # 883-byte line of redrawn bars)
+    assert "\r" not in err and err.count("simulating [") == 5
 
 
 def test_controller_hook_routes_to_the_control_module(monkeypatch, wu2020):

@@ -62,6 +62,7 @@ __all__ = [
     "COMFORT_SEAT_MULTIPLIERS",
     "FILTER_RATE_FACTOR",
     "HEALTH_SEAT_MULTIPLIERS",
+    "LIFT_OFF_WARNING",
     "NOT_COMFORT_WEIGHTINGS",
     "SETTLING_CYCLES",
     "VIBRATION_FREE",
@@ -978,6 +979,13 @@ def _plain_or_none(value: NDArray[np.float64]) -> float | list | None:
     return np.where(np.isfinite(value), value, None).tolist()
 
 
+#: Share of the samples with a tyre lifting off (:func:`lift_off_fraction`) above which
+#: :func:`ride_summary` and ``compare`` warn. Rare 3-4 sigma load peaks lift a tyre for a few
+#: milliseconds (wu2020's rear tyres on a class C road at 20 m/s: 0.15-0.2 % of the samples
+#: of 100 runs of 10 s), which the RMS figures hardly feel; a class E road lifts them 20 %.
+LIFT_OFF_WARNING = 0.01
+
+
 #: Weightings whose a_w is not read on the comfort scale of ISO 2631-1 Annex C: Wf weights
 #: for motion sickness (Annex D), whose dose is a different measure.
 NOT_COMFORT_WEIGHTINGS = frozenset({"Wf"})
@@ -1034,7 +1042,8 @@ def ride_summary(
     Warns
     -----
     RidecastWarning
-        When a tyre would lift off (:func:`lift_off_fraction` above 0 in any realisation),
+        When a tyre would lift off (:func:`lift_off_fraction` above :data:`LIFT_OFF_WARNING`
+        in any realisation),
         and when the seat record is shorter than one period of the weighting's lower band
         limit f1 (2.5 s for Wk), over which a_w and the reaction miss the lowest part of
         the band (0.5 s of a class C road at 20 m/s: a_w 0.30 against 0.46 m/s^2 over 10 s).
@@ -1113,7 +1122,7 @@ def ride_summary(
                     "dynamic_load_coefficient": _plain(coefficient),
                     "lift_off_fraction": _plain(lift_off),
                 }
-                if np.max(lift_off) > 0.0:
+                if np.max(lift_off) > LIFT_OFF_WARNING:
                     lifting[corner] = float(np.max(lift_off))
     if lifting:
         warnings.warn(lift_off_warning(lifting), RidecastWarning, stacklevel=2)

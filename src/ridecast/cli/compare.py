@@ -158,7 +158,7 @@ def run(args: argparse.Namespace) -> int:
     from ridecast.cli.simulate import CONTROLLED_PROGRESS_SAMPLES, Progress
     from ridecast.control import COMPARISON_ROWS, compare_controllers
     from ridecast.errors import InputError
-    from ridecast.metrics import lift_off_warning
+    from ridecast.metrics import LIFT_OFF_WARNING, lift_off_warning
 
     problems = _check(args)
     if problems:
@@ -178,7 +178,7 @@ def run(args: argparse.Namespace) -> int:
             if progress is not None:
                 progress.close()
     lifting = {spec: figures["lift_off_fraction"] for spec, figures in results.items()}
-    lifting = {spec: share for spec, share in lifting.items() if share}
+    lifting = {spec: share for spec, share in lifting.items() if share and share > LIFT_OFF_WARNING}
     if lifting:
         print(f"ridecast compare: warning: {lift_off_warning(lifting, 'under ')}", file=sys.stderr)
     run_info = run_description(args, model, inputs.time, inputs.dt, inputs.n_realizations or 1)

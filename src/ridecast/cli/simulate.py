@@ -87,22 +87,26 @@ def run_simulation(model: Any, inputs: Any, controller: Any = None, progress: An
 
 
 class Progress:
-    """A one-line progress indicator on stderr, ``label`` before its bar."""
+    """A progress indicator on stderr, ``label`` before its bar: one line redrawn in 5 %
+    steps on a terminal; a line per 25 % where stderr is a file or a pipe (a log), which
+    carriage returns would fill with every redrawn bar."""
 
     def __init__(self, label: str = "simulating") -> None:
         self.label = label
         self.shown = -1
+        self.step, self.end = (5, "") if sys.stderr.isatty() else (25, "\n")
 
     def __call__(self, fraction: float) -> None:
         percent = int(100 * fraction)
-        if percent // 5 != self.shown // 5:
+        if percent // self.step != max(self.shown, -self.step) // self.step:
             self.shown = percent
             bar = "#" * (percent // 5)
-            line = f"\r{self.label} [{bar:<20}] {percent:3d}%"
-            print(line, end="", file=sys.stderr, flush=True)
+            line = f"{self.label} [{bar:<20}] {percent:3d}%"
+            start = "\r" if self.end == "" else ""
+            print(start + line, end=self.end, file=sys.stderr, flush=True)
 
     def close(self) -> None:
-        if self.shown >= 0:
+        if self.shown >= 0 and self.end == "":
             print(file=sys.stderr, flush=True)
 
 
