@@ -137,6 +137,9 @@ def test_bad_settings_fail_before_any_work(tmp_path):
     assert info.value.problems == problems and said == []
     with pytest.raises(InputError, match="unknown name 'bogus'"):
         cs.run_case_study(cs.CaseStudyConfig(controller="bogus"), progress=said.append)
+    # "passive" made the active car a second passive one, still called active
+    with pytest.raises(InputError, match="sets an active car beside the passive one"):
+        cs.run_case_study(cs.CaseStudyConfig(controller="passive"), progress=said.append)
     assert said == []
     (tmp_path / "file").write_text("")
     with pytest.raises(InputError, match="cannot create"):

@@ -216,6 +216,11 @@ def run_case_study(
         raise InputError(problems)
     vehicle = load_vehicle(config.vehicle)
     law = control.parse_controller(config.controller)
+    if isinstance(law, control.Passive):  # the "active" car would be the passive one again
+        raise InputError(
+            f"controller = {config.controller!r}: the case study sets an active car beside the "
+            "passive one; give a control law (e.g. skyhook:c_sky=3000,f_max=2000,f_min=200)"
+        )
     say(
         f"road: ISO 8608 class {config.road_class} vertical, class {config.lateral_class} "
         f"lateral, seed {config.seed}, {config.speed:g} m/s, {config.duration:g} s"

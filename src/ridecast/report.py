@@ -9,7 +9,8 @@ single file that opens anywhere. Figures (Wu 2020's Figs. 3-6 in kind, plus the 
 - ``heave_seat.png``: body heave and seat acceleration, time and frequency domain (Fig. 5);
 - ``pitch_roll.png``: pitch and roll acceleration, time and frequency domain (Fig. 6);
 - ``lateral_yaw.png``: lateral and yaw acceleration of the 14-DOF car (lateral input);
-- ``forecast.png``: heave and pitch forecasts of each method against the direct simulation.
+- ``forecast.png``: heave, pitch and roll forecasts of each method against the direct
+  simulation, and their errors.
 
 PSDs are one-sided Welch estimates (:func:`ridecast.metrics.psd`).
 """
@@ -176,7 +177,10 @@ FIGURES = {
         "Corner sprung accelerations before / after decoupling (paper Fig. 4)",
         figure_corners,
     ),
-    "heave_seat.png": ("Heave and seat acceleration (paper Fig. 5)", figure_heave_seat),
+    "heave_seat.png": (
+        "Vertical acceleration of the body and, with a seat, the driver (paper Fig. 5)",
+        figure_heave_seat,
+    ),
     "pitch_roll.png": ("Pitch and roll acceleration (paper Fig. 6)", figure_pitch_roll),
     "lateral_yaw.png": ("Lateral and yaw acceleration, 14-DOF car", figure_lateral_yaw),
     "forecast.png": (
