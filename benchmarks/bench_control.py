@@ -3,8 +3,10 @@
 Baseline, measured in the same run: the exact linear route (closed loop through
 ``ridecast.simulate.lsim_foh``) for skyhook without limits. Compared: the RK4 stepper on the
 same law (with f_max = 1e9 N, never reached), the semi-active on/off law (h = 0.25 ms), and
-batching. Also prints the RMS error of the on/off law's channels against a fine-step
-reference as the RK4 step halves (the basis of ``stepper.SWITCHING_STEP``).
+batching. Also prints, as the RK4 step halves, the on/off law's channels against a
+fine-step reference (h = dt/16) in two measures: the error of their RMS values, rms(run) /
+rms(ref) - 1, what a ride figure feels, and their relative RMS error, rms(run - ref) /
+rms(ref), the waveform's (the basis of ``stepper.SWITCHING_STEP``).
 
 wu2020 car, full8, ISO 8608 class C road, 20 m/s, 10 s, dt = 1 ms.
 """
@@ -59,7 +61,6 @@ def main() -> None:
                 f"   (substeps {run.substeps})"
             )
 
-    print("\non/off skyhook, 1 realisation: RMS relative to the h = dt/16 reference")
     reference = run_controlled("full8", vehicle, inputs[1], semi, substeps=16)
     channels = [
         "seat_acc",
@@ -67,16 +68,25 @@ def main() -> None:
         "front_left_tire_force",
         "front_left_actuator_force",
     ]
-    print("h [ms]  " + "  ".join(f"{c:>26}" for c in channels))
-    for substeps in (1, 2, 4, 8):
-        run = run_controlled("full8", vehicle, inputs[1], semi, substeps=substeps)
-        errors = []
-        for channel in channels:
-            i = run.channels.index(channel)
-            a = np.sqrt(np.mean(run.values[i] ** 2))
-            b = np.sqrt(np.mean(reference.values[i] ** 2))
-            errors.append(a / b - 1.0)
-        print(f"{dt / substeps * 1e3:6.3f}  " + "  ".join(f"{e:>+26.2e}" for e in errors))
+    runs = {s: run_controlled("full8", vehicle, inputs[1], semi, substeps=s) for s in (1, 2, 4, 8)}
+
+    def rms(x: np.ndarray) -> float:
+        return float(np.sqrt(np.mean(x**2)))
+
+    for title, measure in (
+        ("error of the RMS value, rms(run) / rms(ref) - 1", lambda a, b: rms(a) / rms(b) - 1.0),
+        ("relative RMS error, rms(run - ref) / rms(ref)", lambda a, b: rms(a - b) / rms(b)),
+    ):
+        print(f"\non/off skyhook, 1 realisation, against the h = dt/16 reference: {title}")
+        print("h [ms]  " + "  ".join(f"{c:>26}" for c in channels))
+        for substeps, run in runs.items():
+            errors = [
+                measure(
+                    run.values[run.channels.index(c)], reference.values[reference.channels.index(c)]
+                )
+                for c in channels
+            ]
+            print(f"{dt / substeps * 1e3:6.3f}  " + "  ".join(f"{e:>+26.2e}" for e in errors))
 
 
 if __name__ == "__main__":

@@ -52,9 +52,11 @@ def fastest_rate(feedback: Feedback) -> float:
 
 
 #: Largest RK4 step [s] for laws whose force jumps (on/off switching, dead band): there the
-#: error is first order in h; at 0.25 ms the RMS of travel, tyre load and accelerations on an
-#: ISO 8608 C road at 20 m/s are within about 0.2 % of the converged value (0.5 % at 0.5 ms,
-#: 1 % at 1 ms; measured on the wu2020 full8 car, benchmarks/bench_control.py).
+#: error is first order in h. At 0.25 ms the RMS values of travel, tyre load and seat
+#: acceleration on an ISO 8608 C road at 20 m/s are within 0.13 % of the h = dt/16 run's
+#: (0.4 % at 0.5 ms, 0.9 % at 1 ms), the waveforms within 0.7 % relative RMS (3 % at 1 ms);
+#: the on/off force's waveform differs by 10 % at any h, its switching instants moving with
+#: the step (wu2020 full8 car, benchmarks/bench_control.py).
 SWITCHING_STEP = 2.5e-4
 
 
