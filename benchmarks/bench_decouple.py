@@ -1,7 +1,12 @@
-"""Speed of ridecast.decouple.corner_forces on a time series, vs a per-sample loop.
+"""Speed of ridecast.decouple.corner_forces on a time series, against numpy.linalg.solve.
 
-Run: ``python benchmarks/bench_decouple.py``. Prints seconds and the speed-up over the
-baseline (one numpy.linalg.solve of the 5 x 5 system per sample), measured in the same run.
+Run: ``python benchmarks/bench_decouple.py``. Prints seconds and the ratio to the baseline a
+user would write, measured in the same run: one ``numpy.linalg.solve`` of the 5 x 5 system
+(Wu 2020, Eqs. 1-5) for the whole series with constant angles, a stacked solve of one
+system per sample with per-sample angles, and a stacked 4 x 4 solve (Eqs. 1, 3, 4 and zero
+warp) with gamma = 0. corner_forces does more than the solve: it checks the rank (a
+determinant bound, an SVD where that cannot prove full rank), the residual of Eqs. 1-5, and
+returns the vertical and lateral parts, seat force and warp; the ratio is what that costs.
 """
 
 from __future__ import annotations
@@ -36,25 +41,41 @@ def main() -> None:
     )
     matrix = dc.force_system(body, gamma)
     rhs = np.stack([acc[k] for k in dc.BODY_DOFS]) * inertia[:, None]
-    n_loop = 5_000
 
-    def baseline():
-        for k in range(n_loop):
-            np.linalg.solve(matrix, rhs[:, k])
+    series = np.moveaxis(rhs, 0, -1)[..., None]  # (n, 5, 1)
+    matrices = dc.force_system(body, gamma_series)  # (n, 5, 5)
+    # gamma = 0, seat force given, zero warp: Eqs. 1, 3, 4 and the warp row, 4 x 4
+    vertical = dc.force_system(body, np.zeros(4))[[0, 2, 3], :4]
+    closed = np.vstack([vertical, dc.WARP_PATTERN / 4])
+    closed_rhs = np.vstack([rhs[[0, 2, 3]], np.zeros(n)])
 
-    loop = best_of(baseline) * n / n_loop  # scaled to n samples
-    constant = best_of(lambda: dc.corner_forces(body, **acc, angles=gamma))
-    varying = best_of(lambda: dc.corner_forces(body, **acc, angles=gamma_series))
-    zero_warp = best_of(
-        lambda: dc.corner_forces(
+    def zero_warp():
+        return dc.corner_forces(
             body, acc["heave"], acc["roll"], acc["pitch"], warp_force=0.0, seat_force=0.0
         )
+
+    cases = (  # (label, baseline, ours, the baseline's F_1..F_4 as (4, n))
+        (
+            "constant angles",
+            lambda: np.linalg.solve(matrix, rhs),
+            lambda: dc.corner_forces(body, **acc, angles=gamma),
+            lambda x: x[:4],
+        ),
+        (
+            "per-sample angles",
+            lambda: np.linalg.solve(matrices, series),
+            lambda: dc.corner_forces(body, **acc, angles=gamma_series),
+            lambda x: x[:, :4, 0].T,
+        ),
+        ("gamma = 0, zero warp", lambda: np.linalg.solve(closed, closed_rhs), zero_warp, None),
     )
-    print(f"corner_forces, {n} samples")
-    print(f"  baseline loop of np.linalg.solve (scaled): {loop:8.3f} s")
-    print(f"  constant angles:  {constant:8.4f} s   speed-up x{loop / constant:7.1f}")
-    print(f"  per-sample angles:{varying:8.4f} s   speed-up x{loop / varying:7.1f}")
-    print(f"  gamma = 0, zero warp: {zero_warp:8.4f} s   speed-up x{loop / zero_warp:7.1f}")
+    print(f"corner_forces, {n} samples (baseline: numpy.linalg.solve on the same system)")
+    print(f"  {'case':<24} {'solve [s]':>10} {'corner_forces [s]':>18} {'ratio':>7} {'agree':>9}")
+    for label, baseline, ours, forces in cases:
+        base, mine = best_of(baseline), best_of(ours)
+        theirs = baseline() if forces is None else forces(baseline())
+        difference = np.max(np.abs(ours().force - theirs)) / np.max(np.abs(theirs))
+        print(f"  {label:<24} {base:>10.4f} {mine:>18.4f} {base / mine:>7.2f}x {difference:9.1e}")
 
 
 if __name__ == "__main__":

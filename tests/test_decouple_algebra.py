@@ -313,3 +313,21 @@ def test_own_force_fraction_by_monte_carlo():
         body.mass, body.roll_inertia, body.pitch_inertia, *body._lengths
     )["own_force_fraction"]
     assert np.allclose(measured, expected, rtol=0.02)  # 4 sigma of the sampling error
+
+
+def test_min_rank_equals_the_svd_rank_of_every_sample():
+    # The determinant bound only skips SVDs it can prove full rank: a series with a few
+    # gamma = 0 samples (rank 3 of 5 unknowns) among regular ones keeps rank 3, and
+    # matrices near the tolerance still get their SVD.
+    body = dc.rigid_body(load_vehicle("wu2020"))
+    rng = np.random.default_rng(1)
+    angles = np.array([0.05, -0.04, 0.03, -0.02])[:, None] + 0.01 * rng.normal(size=(4, 2000))
+    regular = dc.force_system(body, angles)
+    assert dc._min_rank(regular) == 5 == int(np.min(dc._rank(regular)))
+    mixed = regular.copy()
+    mixed[[7, 1500]] = dc.force_system(body, np.zeros(4))
+    assert dc._min_rank(mixed) == int(np.min(dc._rank(mixed))) == 3
+    scaled = np.diag([1.0, 1.0, 1.0, 1.0, 1e-9])  # sigma ratio 1e-9: at the tolerance
+    assert dc._min_rank(scaled) == int(dc._rank(scaled)) == 4
+    assert dc._min_rank(np.diag([1.0, 1.0, 1.0, 1.0, 1e-8])) == 5
+    assert dc._min_rank(regular[:, :, :4]) == int(np.min(dc._rank(regular[:, :, :4])))

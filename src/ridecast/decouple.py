@@ -616,7 +616,7 @@ def corner_forces(
     columns = 5 if seat_unknown else 4
     system = a[..., :, :columns]
     unknowns = columns
-    rank = int(np.min(_rank(system)))
+    rank = _min_rank(system)
     determinate = rank == unknowns
 
     assumption = None
@@ -628,7 +628,7 @@ def corner_forces(
             warp_value = np.broadcast_to(np.asarray(warp_force, float), batch)[..., None]
             rhs = np.concatenate([rhs, warp_value], axis=-1)
             assumption = "warp_force"
-            closed_rank = int(np.min(_rank(system)))
+            closed_rank = _min_rank(system)
             if closed_rank < unknowns and not minimum_norm:
                 raise IndeterminateError(
                     [
@@ -669,7 +669,10 @@ def corner_forces(
         inverse = np.linalg.pinv(system, rcond=RANK_TOLERANCE)
         solution = (inverse @ rhs[..., None])[..., 0]
     full_rhs = rhs[..., :5]
-    residual_vector = (system[..., :5, :] @ solution[..., None])[..., 0] - full_rhs
+    if system.ndim == 2:  # one matrix for the series: one product, not one per sample
+        residual_vector = solution @ system[:5].T - full_rhs
+    else:
+        residual_vector = (system[..., :5, :] @ solution[..., None])[..., 0] - full_rhs
     scale = max(float(np.max(np.abs(full_rhs), initial=0.0)), 1e-300)
     residual = float(np.max(np.abs(residual_vector), initial=0.0)) / scale
     if residual > 1e-8:
@@ -704,6 +707,23 @@ def corner_forces(
 def _angles_last(angles: Any) -> np.ndarray:
     angles = np.broadcast_to(np.asarray(angles, float), (4, *np.shape(angles)[1:]))
     return np.moveaxis(angles, 0, -1)
+
+
+def _min_rank(matrices: np.ndarray) -> int:
+    """The smallest rank among ``matrices`` (..., m, k) at :data:`RANK_TOLERANCE` (the
+    ratio of a singular value to the largest). A square matrix whose determinant already
+    proves full rank skips its SVD: sigma_min / sigma_max >= |det| / ||A||_F^k, since
+    |det| <= sigma_min sigma_max^(k-1) and sigma_max <= ||A||_F (a 5 x 5 SVD per sample had
+    been 3/4 of a time series' forces)."""
+    m, k = matrices.shape[-2:]
+    flat = matrices.reshape(-1, m, k)
+    if m == k:
+        norm = np.sqrt(np.sum(flat * flat, axis=(-2, -1)))
+        proven = np.abs(np.linalg.det(flat)) > RANK_TOLERANCE * norm**k
+        if proven.all():
+            return k
+        flat = flat[~proven]
+    return int(np.min(_rank(flat)))
 
 
 def _rank(matrices: np.ndarray) -> np.ndarray:
