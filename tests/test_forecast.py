@@ -524,6 +524,9 @@ def test_a_law_runs_only_at_the_corners_the_rig_marks_active():
     )
     truth = runs["full"]
     assert fc.rig_laws(records, law) == front
+    assert fc.rig_laws(records, front) == front
+    with pytest.raises(InputError, match="laws at front_left, but the rig's active corners are"):
+        fc.rig_laws(records, {"front_left": law})
     reference = fc.direct_simulation(records, vehicle, controller=law)
     for channel in ("heave_acc", "pitch_acc", "seat_acc"):  # one computation, two routes
         np.testing.assert_allclose(reference[channel], truth[channel], rtol=0, atol=1e-9)

@@ -857,11 +857,20 @@ def _identified_vehicle(
 def rig_laws(records: RigRecords, controller: Any) -> Any:
     """The control law(s) of the full car for rig ``records``: one law runs at the corners
     ``rig.toml`` declares active (``active = true``; the others were tested passive), or at
-    all four of a passive rig (a law to forecast); a {corner: law} dict is taken as given,
-    None as None."""
-    if controller is None or isinstance(controller, dict):
-        return controller
+    all four of a passive rig (a law to forecast); a {corner: law} dict must name exactly
+    the active corners of an active rig (any corners of a passive one); None is None."""
+    if controller is None:
+        return None
     active = [c for c in CORNERS if records.corners[c].active]
+    if isinstance(controller, dict):
+        named = [c for c in CORNERS if controller.get(c) is not None]
+        if active and named != active:
+            raise InputError(
+                f"controller: laws at {', '.join(named) or 'no corner'}, but the rig's active "
+                f"corners are {', '.join(active)} (rig.toml active = true): give the laws "
+                "they ran, at those corners"
+            )
+        return controller
     return {c: controller for c in active} if active else controller
 
 
