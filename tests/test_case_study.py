@@ -221,10 +221,11 @@ def test_claims_about_the_paper_are_computed_for_the_car():
     assert _frequency_agreement(wu2020) == (
         "the full car's heave mode agrees (1.24 / 1.2 Hz), but it is not the first: roll is, "
         'at 1.04 Hz (the paper says "first natural frequency"); the quarter cars\' 1.30 / '
-        "1.10 Hz match 1.3 / 1.1 by the preset's choice of springs"
+        "1.10 Hz agree with 1.3 / 1.1 (the wu2020 preset's springs are chosen to give them)"
     )
-    assert _frequency_agreement(mpe2023).startswith(
-        "the full car's heave mode does not agree (1.52 / 1.2 Hz); the quarter"
+    assert _frequency_agreement(mpe2023) == (
+        "the full car's heave mode does not agree (1.52 / 1.2 Hz); the quarter cars' 1.47 / "
+        "1.59 Hz do not agree with 1.3 / 1.1"
     )
     assert planar_model(load_vehicle("wu2020")) == "8-DOF"
     assert planar_model(load_vehicle("mpe2023")) == "7-DOF"

@@ -129,3 +129,12 @@ def test_an_unwritable_out_fails_before_the_run(argv, tmp_path, monkeypatch, cap
 def test_forecast_out_must_be_a_csv_file(tmp_path, capsys):
     assert main(["forecast", str(tmp_path), "--out", str(tmp_path / "f.txt")]) == 2
     assert "the file name must end in .csv" in capsys.readouterr().err
+
+
+def test_a_failed_rig_run_leaves_no_folder(tmp_path, capsys):
+    # --out is made before the run (to fail early); an unstable law then failed the run and
+    # left an empty folder behind.
+    out = tmp_path / "rig"
+    argv = ["rig", "--road", "iso8608:C", "--duration", "2", "--out", str(out)]
+    assert main([*argv, "--controller", "groundhook:c_ground=20000"]) == 2
+    assert "unstable" in capsys.readouterr().err and not out.exists()

@@ -547,6 +547,8 @@ def test_a_controlled_reference_needs_an_active_rig_or_assembly(paper_car_case):
         fc.forecast_error(records, vehicle, ("paper", "assembly"), controller=law)
     errors = fc.forecast_error(records, vehicle, ("assembly",), controller=law)
     assert errors["assembly"]["heave_acc"]["relative_rms_error"] < 0.01
+    fc.check_error_reference(records, parse_controller("passive"), "paper")  # no law: fine
+    assert fc.rig_laws(records, parse_controller("passive")) is None
     # a "passive" law is a passive corner: marked so on the rig
     passive = rig.virtual_rig_from_inputs(
         vehicle, records_inputs(records), controller=parse_controller("passive")
@@ -655,6 +657,9 @@ def test_consistency_warnings_on_offsets_and_slow_clocks(paper_car_case):
     slow = dataclasses.replace(records, time=records.time * 1000.0, speed=None)
     warned = fc.consistency_warnings(slow, vehicle)
     assert any(w.startswith("the rig is sampled at 0.2 Hz") and "in ms" in w for w in warned)
+    # A coarse but sound rig (40 Hz at 5 m/s, what ridecast rig writes) is not questioned.
+    inputs = road_wheel_inputs(vehicle, 5.0, 6.0, dt=0.025, road="iso8608:C", seed=2)
+    assert fc.consistency_warnings(rig.virtual_rig_from_inputs(vehicle, inputs), vehicle) == []
 
 
 def test_consistency_warnings_on_the_suspension_force(paper_car_case):

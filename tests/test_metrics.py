@@ -343,6 +343,11 @@ def test_band_psd_table_is_psd_read_at_1_to_10_hz():
     assert metrics.band_psd_table(x[0, :500], FS, frequencies=[4.0, 6.0])[1].shape == (2,)
     with pytest.raises(InputError, match="frequencies = 'a': must be frequencies"):
         metrics.band_psd_table(x, FS, frequencies="a")
+    for bad in ([0.0, 1.0], [-1.0, 1.0], [1.0, np.nan]):  # DC, negative: no band to read
+        with pytest.raises(InputError, match="must be a 1-D list of positive frequencies"):
+            metrics.band_psd_table(x, FS, frequencies=bad)
+    repeated = metrics.band_psd_table(x, FS, frequencies=[1.0, 1.0, 2.0])[1]
+    np.testing.assert_array_equal(repeated[:, 0], repeated[:, 1])
     with pytest.raises(InputError, match="psd_values: contain NaN"):
         metrics.psd_at([0.0, 1.0], [1.0, np.nan], [0.5])
     # at 0.25 Hz the default segment had been 1 sample, refused as an nperseg never given

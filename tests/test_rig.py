@@ -313,15 +313,21 @@ def test_missing_pieces(rig_dir, tmp_path):
     assert "does not exist" in _problems(tmp_path / "nowhere")
 
 
-def test_two_corners_cannot_share_a_file(rig_dir):
-    # A copied [corners.*] table: the right corners read the left ones' records, and roll
-    # came out as 1e-16 rad/s^2 without a word.
+def test_two_corners_with_one_record_are_said(rig_dir, vehicle):
+    # One file for two corners (a copied table, or one rig test per axle on purpose) or a
+    # copied file: the car sees one track under both sides. Read, and said by the forecast.
+    from ridecast import forecast as fc
+
     text = (rig_dir / "rig.toml").read_text()
-    text = text.replace('file = "front_right.csv"', 'file = "front_left.csv"')
-    (rig_dir / "rig.toml").write_text(text)
-    assert "[corners.front_right] file = 'front_left.csv': the file of front_left too" in (
-        _problems(rig_dir)
+    (rig_dir / "rig.toml").write_text(
+        text.replace('file = "front_right.csv"', 'file = "front_left.csv"')
     )
+    shutil.copy(rig_dir / "rear_left.csv", rig_dir / "rear_right.csv")
+    warned = fc.consistency_warnings(rig.read_rig(rig_dir), vehicle)
+    assert [w.split(" have")[0] for w in warned if "the same record" in w] == [
+        "front_left and front_right",
+        "rear_left and rear_right",
+    ]
 
 
 def test_bad_metadata(rig_dir):

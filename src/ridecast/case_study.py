@@ -461,8 +461,8 @@ def body_mode_frequencies(modes: list[Any]) -> dict[str, float]:
 def _frequency_agreement(frequency_hz: dict[str, float | None]) -> str:
     """Whether the full car's heave mode agrees with the paper's "first natural frequency" of
     1.2 Hz (given to 0.1 Hz: within 0.05 Hz), said with the numbers, with the lowest body
-    mode when it is another (the paper's "first" then is not ours), and the quarter cars'
-    frequencies, which the preset's springs were chosen to give (no test of the car)."""
+    mode when it is another (the paper's "first" then is not ours), and whether the quarter
+    cars' frequencies agree (wu2020's springs are chosen to give them: no test of the car)."""
     heave = frequency_hz["full_heave_mode"]
     paper = PAPER_TABLE_4["frequency_hz"]
     if heave is None:
@@ -480,10 +480,15 @@ def _frequency_agreement(frequency_hz: dict[str, float | None]) -> str:
             f", but it is not the first: {lowest} is, at {modes[lowest]:.2f} Hz (the paper "
             'says "first natural frequency")'
         )
-    return (
-        f"{text}; the quarter cars' {frequency_hz['front_quarter']:.2f} / "
-        f"{frequency_hz['rear_quarter']:.2f} Hz match 1.3 / 1.1 by the preset's choice of springs"
-    )
+    quarters = (frequency_hz["front_quarter"], frequency_hz["rear_quarter"])
+    papers = (paper["front_quarter"], paper["rear_quarter"])
+    pairs = f"{quarters[0]:.2f} / {quarters[1]:.2f} Hz"
+    if all(abs(ours - theirs) <= 0.05 for ours, theirs in zip(quarters, papers, strict=True)):
+        return (
+            f"{text}; the quarter cars' {pairs} agree with 1.3 / 1.1 (the wu2020 preset's "
+            "springs are chosen to give them)"
+        )
+    return f"{text}; the quarter cars' {pairs} do not agree with 1.3 / 1.1"
 
 
 def _errata(report: Any, forecasts: dict, frequency_hz: dict[str, float | None]) -> list[str]:

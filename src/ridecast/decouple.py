@@ -667,7 +667,10 @@ def corner_forces(
             solution = np.linalg.solve(system, rhs[..., None])[..., 0]
     else:
         inverse = np.linalg.pinv(system, rcond=RANK_TOLERANCE)
-        solution = (inverse @ rhs[..., None])[..., 0]
+        if inverse.ndim == 2:  # one system for the series: one product
+            solution = rhs @ inverse.T
+        else:
+            solution = (inverse @ rhs[..., None])[..., 0]
     full_rhs = rhs[..., :5]
     if system.ndim == 2:  # one matrix for the series: one product, not one per sample
         residual_vector = solution @ system[:5].T - full_rhs

@@ -108,6 +108,7 @@ Seat: for ``paper``, ``paper-pre`` and ``naive`` the seat acceleration is the bo
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -262,15 +263,17 @@ KINEMATIC_CHECK_BAND = (1.0, 20.0)
 #: unit slip is a factor of 9.81 or 1000; 2 % noise on every channel moves it by under 1 %.
 KINEMATIC_CHECK_RATIO = 2.0
 
-#: Lowest rig sample rate [Hz] :func:`consistency_warnings` takes without a warning: a car's
-#: wheel hop (10-15 Hz) needs it, as the tyre fit does (a 0.2 Hz record is time in ms read
-#: as s).
-MIN_SAMPLE_RATE = 50.0
+#: Lowest rig sample rate [Hz] :func:`consistency_warnings` takes without a warning: its
+#: Nyquist frequency reaches a car's wheel hop (10-15 Hz). Below 1 Hz the warning asks
+#: whether the time is in ms read as s (a 200 Hz rig then reads 0.2 Hz).
+MIN_SAMPLE_RATE = 30.0
 
 #: |mean| / RMS about the mean of a rig acceleration above which :func:`consistency_warnings`
-#: warns. The mean acceleration is (v(T) - v(0)) / T, small for a mass vibrating about rest
-#: (wu2020's virtual rig on classes A-E at 5-35 m/s over 1-10 s: at most 0.12), so a larger
-#: one is an offset, e.g. gravity left in a DC-coupled accelerometer's signal (5-50).
+#: warns: the larger of this and 1 / (T x 1 Hz) for a record of T seconds. The mean
+#: acceleration is (v(T) - v(0)) / T, small for a mass vibrating about rest: for a body
+#: motion at f about 1 / (pi f T) of the RMS at most (wu2020's virtual rig on classes A-E at
+#: 5-35 m/s over 1-10 s: at most 0.12; a 1.2 Hz sine over 1 s: 0.26). An offset such as
+#: gravity left in a DC-coupled accelerometer's signal gives 5-50.
 ACCELERATION_OFFSET_RATIO = 0.25
 
 
@@ -332,9 +335,12 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
       :data:`KINEMATIC_CHECK_RATIO` in :data:`KINEMATIC_CHECK_BAND`, a unit slip (travel in
       mm read as m gives 1000; it made the assembly forecast 140 times too small, silently),
       or are anti-correlated, a flipped travel sign;
-    - a sample rate below :data:`MIN_SAMPLE_RATE` (time in ms read as s);
+    - a sample rate below :data:`MIN_SAMPLE_RATE` (or time in ms read as s);
     - an acceleration whose mean exceeds :data:`ACCELERATION_OFFSET_RATIO` of its RMS about
-      the mean (gravity left in: ``paper`` had read 9.9 m/s^2 heave RMS for 0.82).
+      the mean, or 1 / (T x 1 Hz) of a short record (gravity left in: ``paper`` had read 9.9
+      m/s^2 heave RMS for 0.82);
+    - two corners with the same record (one file for two corners, or a copy): the car then
+      sees one track under both sides, and no roll input.
     """
     from ridecast.models import corner_masses
     from ridecast.road.wheels import coarse_time_step, largest_time_step
@@ -361,10 +367,14 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
         )
     rate = 1.0 / records.dt
     if rate < MIN_SAMPLE_RATE:
+        hint = (
+            ': is its time in ms read as s? (declare time = "ms" under [corners.<corner>.units])'
+            if rate < 1.0
+            else ""
+        )
         warnings.append(
             f"the rig is sampled at {rate:.3g} Hz, too slowly to resolve a car's wheel hop "
-            f"(10-15 Hz; at least {MIN_SAMPLE_RATE:g} Hz): is its time in ms read as s? "
-            '(declare time = "ms" under [corners.<corner>.units])'
+            f"(10-15 Hz needs at least {MIN_SAMPLE_RATE:g} Hz){hint}"
         )
     expected = corner_masses(vehicle)
     mismatch = {
@@ -379,13 +389,28 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
             f"{expected[worst]:.1f} kg (Wu 2020, Eqs. 25-28): the rig did not test this "
             "vehicle's corners"
         )
+    for i, corner in enumerate(CORNERS):
+        for other in CORNERS[i + 1 :]:
+            a, b = records.corners[corner], records.corners[other]
+            same = all(
+                np.array_equal(getattr(a, n), getattr(b, n))
+                for n in ("road", "sprung_acc", "unsprung_acc", "travel")
+            )
+            if same:
+                warnings.append(
+                    f"{corner} and {other} have the same record (one file, or a copy): the car "
+                    "sees one track under both, so a left/right pair gets no roll input; is "
+                    "that the test you meant?"
+                )
+    span = float(records.time[-1] - records.time[0])
+    offset_ratio = max(ACCELERATION_OFFSET_RATIO, 1.0 / span) if span > 0 else math.inf
     for corner in CORNERS:
         record = records.corners[corner]
         for name in ("sprung_acc", "unsprung_acc"):
             values = getattr(record, name)
             mean = float(np.mean(values))
             spread = float(np.std(values))
-            if abs(mean) > ACCELERATION_OFFSET_RATIO * spread:
+            if abs(mean) > offset_ratio * spread:
                 hint = " (gravity left in?)" if abs(abs(mean) - 9.80665) < 0.5 else ""
                 warnings.append(
                     f"{corner}: {name} has a mean of {mean:.3g} m/s^2, {abs(mean) / spread:.3g} "
@@ -854,11 +879,22 @@ def _identified_vehicle(
     return vehicle.replace(corners=corners), residuals, identified, warnings
 
 
+def _no_passive(controller: Any) -> Any:
+    """``controller`` with passive laws as None (a passive corner), None if nothing is left."""
+    from ridecast.control.laws import Passive
+
+    if isinstance(controller, dict):
+        laws = {c: law for c, law in controller.items() if not isinstance(law, Passive)}
+        return laws or None
+    return None if isinstance(controller, Passive) else controller
+
+
 def rig_laws(records: RigRecords, controller: Any) -> Any:
     """The control law(s) of the full car for rig ``records``: one law runs at the corners
     ``rig.toml`` declares active (``active = true``; the others were tested passive), or at
     all four of a passive rig (a law to forecast); a {corner: law} dict must name exactly
     the active corners of an active rig (any corners of a passive one); None is None."""
+    controller = _no_passive(controller)
     if controller is None:
         return None
     active = [c for c in CORNERS if records.corners[c].active]
@@ -989,7 +1025,7 @@ def check_error_reference(records: RigRecords, controller: Any, methods: Any) ->
     (a skyhook reference had given ``paper`` 46 % heave error for its 9 %)."""
     others = [m for m in ([methods] if isinstance(methods, str) else methods) if m != "assembly"]
     passive = not any(records.corners[c].active for c in CORNERS)
-    if controller is not None and passive and others:
+    if _no_passive(controller) is not None and passive and others:
         raise InputError(
             f"controller: the rig is passive, so the {', '.join(others)} forecast is of the "
             "passive car and cannot be compared with the car under a law; give the law to "

@@ -957,11 +957,14 @@ def band_psd_table(
         ``(*signal.shape[:-1], len(frequencies))``.
     """
     at = np.atleast_1d(_as_array(frequencies, "frequencies", "frequencies [Hz]"))
-    if at.ndim != 1:
-        raise InputError(f"frequencies = {_show(frequencies)}: must be a 1-D list [Hz]")
+    if at.ndim != 1 or not np.all(np.isfinite(at)) or np.any(at <= 0):
+        raise InputError(
+            f"frequencies = {_show(frequencies)}: must be a 1-D list of positive frequencies [Hz]"
+        )
     frequency, values = psd(signal_values, fs, **psd_options)
     spacing = frequency[1] - frequency[0]
-    finest = np.min(np.diff(np.sort(at))) if at.size > 1 else math.inf
+    distinct = np.unique(at)
+    finest = np.min(np.diff(distinct)) if distinct.size > 1 else math.inf
     if spacing > finest * (1 + 1e-9) or np.any(at < spacing):
         raise InputError(
             f"frequencies: the PSD's bins are {spacing:.3g} Hz apart (segments of "
@@ -986,9 +989,10 @@ def _plain_or_none(value: NDArray[np.float64]) -> float | list | None:
 
 
 #: Share of the samples with a tyre lifting off (:func:`lift_off_fraction`) above which
-#: :func:`ride_summary` and ``compare`` warn. Rare 3-4 sigma load peaks lift a tyre for a few
-#: milliseconds (wu2020's rear tyres on a class C road at 20 m/s: 0.15-0.2 % of the samples
-#: of 100 runs of 10 s), which the RMS figures hardly feel; a class E road lifts them 20 %.
+#: :func:`ride_summary` (in any realisation) and ``compare`` (its mean over realisations)
+#: warn. Rare 3-4 sigma load peaks lift a tyre for a few milliseconds (wu2020's rear tyres
+#: on a class C road at 20 m/s: 0.15-0.2 % of the samples in the worst of 100 runs of 10 s,
+#: 0.02 % on average), which the RMS figures hardly feel; a class E road lifts them 20 %.
 LIFT_OFF_WARNING = 0.01
 
 
@@ -1131,7 +1135,11 @@ def ride_summary(
                 if np.max(lift_off) > LIFT_OFF_WARNING:
                     lifting[corner] = float(np.max(lift_off))
     if lifting:
-        warnings.warn(lift_off_warning(lifting), RidecastWarning, stacklevel=2)
+        runs = int(np.prod(next(iter(data.values())).shape[:-1]))
+        text = lift_off_warning(lifting)
+        if runs > 1:
+            text = text.replace(" %): ", f" %, the largest of {runs} realisations): ", 1)
+        warnings.warn(text, RidecastWarning, stacklevel=2)
     return summary
 
 

@@ -369,7 +369,6 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
                 f"{where}: [corners.{name}]: unknown corner (allowed: {', '.join(CORNERS)})"
             )
     parsed: dict[str, tuple[dict[str, Any], dict[str, NDArray[np.float64]]]] = {}
-    files: dict[Path, str] = {}
     for corner in CORNERS:
         table = corner_tables.get(corner)
         if not isinstance(table, dict):
@@ -379,13 +378,6 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
         if settings is None:
             continue
         path = directory / settings["file"]
-        first = files.setdefault(path.resolve(), corner)
-        if first != corner:  # a copied table: two corners, one record (roll read as 0)
-            problems.append(
-                f"{where}: [corners.{corner}] file = {settings['file']!r}: the file of "
-                f"{first} too; each corner needs its own record"
-            )
-            continue
         columns = _read_corner_csv(path, settings["units"], problems)
         if columns is not None:
             parsed[corner] = (settings, columns)

@@ -117,6 +117,8 @@ def run(args: argparse.Namespace) -> int:
         controller = parse_controller(args.controller)
     if controller is not None and args.method != "assembly" and not args.error:
         raise InputError("--controller: used by --method assembly (or by --error) only")
+    if args.error:  # before the forecast's work
+        fc.check_error_reference(records, controller, args.method)
     result = fc.forecast(
         records, vehicle, args.method, controller=controller if args.method == "assembly" else None
     )
@@ -131,7 +133,6 @@ def run(args: argparse.Namespace) -> int:
         "details": result.details,
     }
     if args.error:
-        fc.check_error_reference(records, controller, args.method)
         reference = fc.direct_simulation(records, vehicle, controller=controller)
         summary["error"] = fc.channel_errors(result.channels, reference)
     if args.out:

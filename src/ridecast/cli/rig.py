@@ -50,6 +50,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     import json
+    from pathlib import Path
 
     from ridecast import rig
     from ridecast.cli.options import load_vehicle
@@ -61,28 +62,35 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("\n  ".join(problems))
     rig.check_overwritable(args.out)
     vehicle = load_vehicle(args.vehicle, "rig")
-    from ridecast.files import prepare_directory
-
-    prepare_directory(args.out)  # a bad --out fails now, not after the run
     controller = None
     if args.controller:
         from ridecast.control import parse_controller
 
         controller = parse_controller(args.controller)
-    inputs = road_inputs(args, vehicle)
+    from ridecast.files import prepare_directory
+
+    out = Path(args.out)
+    made = not out.exists()
+    prepare_directory(out)  # a bad --out fails now, not after the run
     source = args.road_file or f"{args.road} seed {used_seed(args)}"
     description = (
         f"virtual rig: {vehicle.name}, road {source}, {args.speed:g} m/s, "
         f"controller {args.controller or 'passive'}, noise {args.noise:g}"
     )
-    records = rig.virtual_rig_from_inputs(
-        vehicle,
-        inputs,
-        controller=controller,
-        noise=args.noise,
-        seed=args.noise_seed,
-        description=description,
-    )
+    try:
+        inputs = road_inputs(args, vehicle)
+        records = rig.virtual_rig_from_inputs(
+            vehicle,
+            inputs,
+            controller=controller,
+            noise=args.noise,
+            seed=args.noise_seed,
+            description=description,
+        )
+    except BaseException:
+        if made and not any(out.iterdir()):
+            out.rmdir()  # a failed run (an unstable law, a bad road file) leaves no folder
+        raise
     directory = rig.write_rig(records, args.out)
     summary = {"out": str(directory), "description": description, **rig.records_summary(records)}
     if args.json:

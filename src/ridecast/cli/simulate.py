@@ -203,7 +203,7 @@ def _print_table(document: dict[str, Any], response: Any) -> None:
         lift_off = value(entry["lift_off_fraction"])
         if lift_off > 0.0:
             line += f", lift-off in {100.0 * lift_off:.3g} % of the samples"
-        print(line)
+        print(line + (" (means over realisations)" if batched else ""))
 
 
 def run(args: argparse.Namespace, controller: Any = None) -> int:
