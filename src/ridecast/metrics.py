@@ -992,7 +992,8 @@ def _plain_or_none(value: NDArray[np.float64]) -> float | list | None:
 #: :func:`ride_summary` (in any realisation) and ``compare`` (its mean over realisations)
 #: warn. Rare 3-4 sigma load peaks lift a tyre for a few milliseconds (wu2020's rear tyres
 #: on a class C road at 20 m/s: 0.15-0.2 % of the samples in the worst of 100 runs of 10 s,
-#: 0.02 % on average), which the RMS figures hardly feel; a class E road lifts them 20 %.
+#: 0.02 % on average, none in most runs), which the RMS figures hardly feel; a class E road
+#: lifts them 20 %.
 LIFT_OFF_WARNING = 0.01
 
 
