@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 
 import numpy as np
@@ -277,3 +278,18 @@ def test_every_body_dof_gets_its_own_mode():
     assert body_mode_frequencies(modal.modes(full_car(car, seat=True)))["heave"] == (
         pytest.approx(1.2405, abs=1e-4)
     )
+
+
+def test_psd_tables_do_not_follow_the_sample_rate():
+    # Welch segments of a power of two of samples (5 s of a 5 s record at 5 ms, 4.1 s at
+    # 1 ms) had moved Table 3 by 45 % and Table 4's front quarter car by 20 % between the two
+    # steps; in seconds (2 s, 4 s) both runs share their bins and agree to 2 %.
+    config = dataclasses.replace(SHORT, duration=5.0)
+    coarse, fine = (cs.run_case_study(dataclasses.replace(config, dt=dt)) for dt in (0.005, 0.001))
+    for configuration in ("passive", "active"):
+        three = coarse.tables["table3"][configuration], fine.tables["table3"][configuration]
+        for frequency in (1.0, 2.0, 3.0):
+            assert three[1][frequency] == pytest.approx(three[0][frequency], rel=0.02)
+        four = coarse.tables["table4"][configuration], fine.tables["table4"][configuration]
+        for key in ("front_quarter_vertical", "full_vertical_at_heave_mode"):
+            assert four[1][key] == pytest.approx(four[0][key], rel=0.02)

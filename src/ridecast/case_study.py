@@ -60,6 +60,18 @@ PAPER_TABLE_2 = {
     3: {"max": (11.70, 11.72), "std": (5.64, 5.46)},
     4: {"max": (11.23, 12.44), "std": (4.64, 4.71)},
 }
+#: Welch segment [s] of the case study's Table 3: 0.5 Hz bins, fine enough for its 1 Hz
+#: grid, and over a 10 s record 9 segments (50 % overlap) whose average scatters about
+#: +-30 % between roads, where the 4 s default (two segments) scattered +-60 % (40 roads:
+#: same mean at 1 Hz, 0.25; shorter segments bias it low, 0.21 at 1.28 s). In seconds, so
+#: the table does not move with the sample rate.
+TABLE3_SEGMENT = 2.0
+
+#: Welch segment [s] of Table 4's PSDs at the body modes: 0.25 Hz bins for peaks 0.2 Hz
+#: apart (1.04-1.30 Hz). In seconds too (the default, a power of two of samples, had moved
+#: the front quarter car's value by 20 % between 5 ms and 1 ms steps).
+TABLE4_SEGMENT = 4.0
+
 #: The paper's Table 3: driver PSD at 1..10 Hz ((m/s^2)^2/Hz, presumably).
 PAPER_TABLE_3 = [0.25, 0.05, 1e-4, 1e-4, 1e-4, 2e-4, 1e-4, 1e-4, 5e-5, 1e-4]
 #: The paper's Table 4: natural frequencies [Hz] and PSD values there.
@@ -377,11 +389,13 @@ def _tables(vehicle: Any, full: dict, rigs: dict, fs: float) -> dict[str, Any]:
             }
         )
     tables["table1"] = table1
-    # Table 3: driver (seat) PSD at 1..10 Hz.
+    # Table 3: driver (seat) PSD at 1..10 Hz, Welch segments of TABLE3_SEGMENT seconds.
     if vehicle.seat is not None:
         table3 = {}
+        segment = round(TABLE3_SEGMENT * fs)
         for configuration in CONFIGURATIONS:
-            frequency, values = metrics.band_psd_table(full[configuration]["seat_acc"], fs)
+            seat = full[configuration]["seat_acc"]
+            frequency, values = metrics.band_psd_table(seat, fs, nperseg=min(segment, seat.size))
             table3[configuration] = dict(zip(frequency.tolist(), values.tolist(), strict=True))
         table3["paper"] = dict(zip([float(f) for f in range(1, 11)], PAPER_TABLE_3, strict=True))
         tables["table3"] = table3
@@ -411,6 +425,10 @@ def _tables(vehicle: Any, full: dict, rigs: dict, fs: float) -> dict[str, Any]:
         },
         "paper": PAPER_TABLE_4,
     }
+
+    def spectrum(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return metrics.psd(values, fs, nperseg=min(round(TABLE4_SEGMENT * fs), values.size))
+
     for configuration in CONFIGURATIONS:
         f_full = body_modes["heave"]
         entry = {}
@@ -419,10 +437,10 @@ def _tables(vehicle: Any, full: dict, rigs: dict, fs: float) -> dict[str, Any]:
             ("pitch", "pitch_acc"),
             ("roll", "roll_acc"),
         ):
-            f, p = metrics.psd(full[configuration][channel], fs)
+            f, p = spectrum(full[configuration][channel])
             entry[f"full_{label}_at_heave_mode"] = float(metrics.psd_at(f, p, [f_full])[0])
         for axle, corner in (("front", "front_left"), ("rear", "rear_left")):
-            f, p = metrics.psd(rigs[configuration].corners[corner].sprung_acc, fs)
+            f, p = spectrum(rigs[configuration].corners[corner].sprung_acc)
             entry[f"{axle}_quarter_vertical"] = float(metrics.psd_at(f, p, [quarter[axle]])[0])
         table4[configuration] = entry
     tables["table4"] = table4
