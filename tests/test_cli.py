@@ -134,7 +134,7 @@ def test_forecast_out_must_be_a_csv_file(tmp_path, capsys):
 def test_a_failed_rig_run_leaves_no_folder(tmp_path, capsys):
     # --out is made before the run (to fail early); an unstable law then failed the run and
     # left an empty folder behind.
-    out = tmp_path / "rig"
+    out = tmp_path / "nest" / "a" / "rig"
     argv = ["rig", "--road", "iso8608:C", "--duration", "2", "--out", str(out)]
     assert main([*argv, "--controller", "groundhook:c_ground=20000"]) == 2
-    assert "unstable" in capsys.readouterr().err and not out.exists()
+    assert "unstable" in capsys.readouterr().err and list(tmp_path.iterdir()) == []

@@ -525,8 +525,15 @@ def test_a_law_runs_only_at_the_corners_the_rig_marks_active():
     truth = runs["full"]
     assert fc.rig_laws(records, law) == front
     assert fc.rig_laws(records, front) == front
-    with pytest.raises(InputError, match="laws at front_left, but the rig's active corners are"):
-        fc.rig_laws(records, {"front_left": law})
+    with pytest.raises(
+        InputError, match=r"laws at front_left \(a passive law counts as none\), but"
+    ):
+        fc.rig_laws(records, {"front_left": law, "front_right": parse_controller("passive")})
+    # the reference's own checks, before any work: no law for an active rig, the wrong corners
+    with pytest.raises(InputError, match="front_left, front_right are active"):
+        fc.check_error_reference(records, None, "assembly")
+    with pytest.raises(InputError, match="laws at front_left "):
+        fc.check_error_reference(records, {"front_left": law}, "assembly")
     reference = fc.direct_simulation(records, vehicle, controller=law)
     for channel in ("heave_acc", "pitch_acc", "seat_acc"):  # one computation, two routes
         np.testing.assert_allclose(reference[channel], truth[channel], rtol=0, atol=1e-9)
@@ -548,6 +555,7 @@ def test_a_controlled_reference_needs_an_active_rig_or_assembly(paper_car_case):
     errors = fc.forecast_error(records, vehicle, ("assembly",), controller=law)
     assert errors["assembly"]["heave_acc"]["relative_rms_error"] < 0.01
     fc.check_error_reference(records, parse_controller("passive"), "paper")  # no law: fine
+    fc.check_error_reference(records, {"front_left": parse_controller("passive")}, "paper")
     assert fc.rig_laws(records, parse_controller("passive")) is None
     # a "passive" law is a passive corner: marked so on the rig
     passive = rig.virtual_rig_from_inputs(
@@ -657,6 +665,10 @@ def test_consistency_warnings_on_offsets_and_slow_clocks(paper_car_case):
     slow = dataclasses.replace(records, time=records.time * 1000.0, speed=None)
     warned = fc.consistency_warnings(slow, vehicle)
     assert any(w.startswith("the rig is sampled at 0.2 Hz") and "in ms" in w for w in warned)
+    # a slow rig of a plausible length (60 s at 20 Hz) is slow, not a unit slip
+    slow = dataclasses.replace(records, time=records.time * 10.0, speed=None)
+    warned = [w for w in fc.consistency_warnings(slow, vehicle) if "sampled at" in w]
+    assert len(warned) == 1 and "20 Hz" in warned[0] and "in ms" not in warned[0]
     # A coarse but sound rig (40 Hz at 5 m/s, what ridecast rig writes) is not questioned.
     inputs = road_wheel_inputs(vehicle, 5.0, 6.0, dt=0.025, road="iso8608:C", seed=2)
     assert fc.consistency_warnings(rig.virtual_rig_from_inputs(vehicle, inputs), vehicle) == []

@@ -313,21 +313,26 @@ def test_missing_pieces(rig_dir, tmp_path):
     assert "does not exist" in _problems(tmp_path / "nowhere")
 
 
-def test_two_corners_with_one_record_are_said(rig_dir, vehicle):
-    # One file for two corners (a copied table, or one rig test per axle on purpose) or a
-    # copied file: the car sees one track under both sides. Read, and said by the forecast.
+def test_two_corners_reading_one_file_are_said(rig_dir, vehicle):
+    # One file for two corners (a copied table, or one rig test per axle on purpose): the car
+    # sees the same road at both. Read, and said by the forecast, by the kind of pair; equal
+    # data from separate files (a road with identical tracks) is not questioned.
     from ridecast import forecast as fc
 
     text = (rig_dir / "rig.toml").read_text()
+    text = text.replace('file = "front_right.csv"', 'file = "front_left.csv"')
     (rig_dir / "rig.toml").write_text(
-        text.replace('file = "front_right.csv"', 'file = "front_left.csv"')
+        text.replace('file = "rear_left.csv"', 'file = "front_left.csv"')
     )
     shutil.copy(rig_dir / "rear_left.csv", rig_dir / "rear_right.csv")
-    warned = fc.consistency_warnings(rig.read_rig(rig_dir), vehicle)
-    assert [w.split(" have")[0] for w in warned if "the same record" in w] == [
+    warned = [w for w in fc.consistency_warnings(rig.read_rig(rig_dir), vehicle) if "one file" in w]
+    assert [w.split(" read")[0] for w in warned] == [
         "front_left and front_right",
-        "rear_left and rear_right",
+        "front_left and rear_left",
+        "front_right and rear_left",
     ]
+    assert "no roll input between them" in warned[0] and "(the pitch input)" in warned[1]
+    assert "no roll input or wheelbase delay between them" in warned[2]
 
 
 def test_bad_metadata(rig_dir):

@@ -61,10 +61,10 @@ PAPER_TABLE_2 = {
     4: {"max": (11.23, 12.44), "std": (4.64, 4.71)},
 }
 #: Welch segment [s] of the case study's Table 3: 0.5 Hz bins, fine enough for its 1 Hz
-#: grid, and over a 10 s record 9 segments (50 % overlap) whose average scatters about
-#: +-30 % between roads, where the 4 s default (two segments) scattered +-60 % (40 roads:
-#: same mean at 1 Hz, 0.25; shorter segments bias it low, 0.21 at 1.28 s). In seconds, so
-#: the table does not move with the sample rate.
+#: grid, and over a 10 s record 9 segments (50 % overlap) whose average scatters +-30 % (one
+#: standard deviation) between roads, where the 4 s default (two segments) scattered +-60 %
+#: (40 roads: the same mean at 1 Hz; shorter segments bias it low, by 15 % at 1.28 s). In
+#: seconds, so the table does not move with the sample rate.
 TABLE3_SEGMENT = 2.0
 
 #: Welch segment [s] of Table 4's PSDs at the body modes: 0.25 Hz bins for peaks 0.2 Hz

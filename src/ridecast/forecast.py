@@ -264,8 +264,9 @@ KINEMATIC_CHECK_BAND = (1.0, 20.0)
 KINEMATIC_CHECK_RATIO = 2.0
 
 #: Lowest rig sample rate [Hz] :func:`consistency_warnings` takes without a warning: its
-#: Nyquist frequency reaches a car's wheel hop (10-15 Hz). Below 1 Hz the warning asks
-#: whether the time is in ms read as s (a 200 Hz rig then reads 0.2 Hz).
+#: Nyquist frequency reaches a car's wheel hop (10-15 Hz). For a record over 1000 s long the
+#: warning asks whether the time is in ms read as s (a 10 s test at 200 Hz then reads
+#: 10 000 s at 0.2 Hz).
 MIN_SAMPLE_RATE = 30.0
 
 #: |mean| / RMS about the mean of a rig acceleration above which :func:`consistency_warnings`
@@ -339,8 +340,8 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
     - an acceleration whose mean exceeds :data:`ACCELERATION_OFFSET_RATIO` of its RMS about
       the mean, or 1 / (T x 1 Hz) of a short record (gravity left in: ``paper`` had read 9.9
       m/s^2 heave RMS for 0.82);
-    - two corners with the same record (one file for two corners, or a copy): the car then
-      sees one track under both sides, and no roll input.
+    - two corners that read one file (a copied table in ``rig.toml``, or one test per axle):
+      the car then sees the same road at both, with no roll (or pitch) input between them.
     """
     from ridecast.models import corner_masses
     from ridecast.road.wheels import coarse_time_step, largest_time_step
@@ -367,9 +368,10 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
         )
     rate = 1.0 / records.dt
     if rate < MIN_SAMPLE_RATE:
-        hint = (
+        span = float(records.time[-1] - records.time[0])
+        hint = (  # a rig test lasts seconds to minutes: over 1000 s, ms read as s
             ': is its time in ms read as s? (declare time = "ms" under [corners.<corner>.units])'
-            if rate < 1.0
+            if span > 1000.0
             else ""
         )
         warnings.append(
@@ -389,18 +391,22 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
             f"{expected[worst]:.1f} kg (Wu 2020, Eqs. 25-28): the rig did not test this "
             "vehicle's corners"
         )
+    files = records.metadata.get("files", {})
     for i, corner in enumerate(CORNERS):
         for other in CORNERS[i + 1 :]:
-            a, b = records.corners[corner], records.corners[other]
-            same = all(
-                np.array_equal(getattr(a, n), getattr(b, n))
-                for n in ("road", "sprung_acc", "unsprung_acc", "travel")
-            )
-            if same:
+            if corner in files and files[corner] == files.get(other):
+                axle, side = (corner.split("_")[k] == other.split("_")[k] for k in (0, 1))
+                lost = (
+                    "roll input between them (one track under both sides)"
+                    if axle
+                    else "wheelbase delay between them (the pitch input)"
+                    if side
+                    else "roll input or wheelbase delay between them"
+                )
                 warnings.append(
-                    f"{corner} and {other} have the same record (one file, or a copy): the car "
-                    "sees one track under both, so a left/right pair gets no roll input; is "
-                    "that the test you meant?"
+                    f"{corner} and {other} read one file ({Path(files[corner]).name}): the "
+                    f"car then sees the same road at both, with no {lost}; is that the test "
+                    "you meant?"
                 )
     span = float(records.time[-1] - records.time[0])
     offset_ratio = max(ACCELERATION_OFFSET_RATIO, 1.0 / span) if span > 0 else math.inf
@@ -884,7 +890,8 @@ def _no_passive(controller: Any) -> Any:
     from ridecast.control.laws import Passive
 
     if isinstance(controller, dict):
-        laws = {c: law for c, law in controller.items() if not isinstance(law, Passive)}
+        laws = {c: law for c, law in controller.items() if law is not None}
+        laws = {c: law for c, law in laws.items() if not isinstance(law, Passive)}
         return laws or None
     return None if isinstance(controller, Passive) else controller
 
@@ -902,9 +909,9 @@ def rig_laws(records: RigRecords, controller: Any) -> Any:
         named = [c for c in CORNERS if controller.get(c) is not None]
         if active and named != active:
             raise InputError(
-                f"controller: laws at {', '.join(named) or 'no corner'}, but the rig's active "
-                f"corners are {', '.join(active)} (rig.toml active = true): give the laws "
-                "they ran, at those corners"
+                f"controller: laws at {', '.join(named) or 'no corner'} (a passive law counts "
+                f"as none), but the rig's active corners are {', '.join(active)} (rig.toml "
+                "active = true): give the laws they ran, at those corners"
             )
         return controller
     return {c: controller for c in active} if active else controller
@@ -1004,13 +1011,7 @@ def direct_simulation(
     from ridecast.models import full_car
     from ridecast.rig import road_velocity, simulate_model
 
-    active = [c for c in CORNERS if records.corners[c].active]
-    if active and controller is None:
-        raise InputError(
-            f"direct simulation: the rig's corners {', '.join(active)} are active (rig.toml "
-            "active = true): give the control law they ran (controller / --controller) for "
-            "the reference"
-        )
+    check_error_reference(records, controller, ())
     model = full_car(vehicle, seat=vehicle.seat is not None)
     road = records.road()
     laws = rig_laws(records, controller)
@@ -1020,12 +1021,21 @@ def direct_simulation(
 
 
 def check_error_reference(records: RigRecords, controller: Any, methods: Any) -> None:
-    """Refuse a controlled reference for a forecast of the passive car: on a passive rig
-    the methods other than ``assembly`` forecast the car the rig measured, whatever the law
-    (a skyhook reference had given ``paper`` 46 % heave error for its 9 %)."""
+    """Refuse a reference that cannot be made or compared, before any work: an active rig
+    without the law its corners ran, laws per corner that do not name the active corners
+    (:func:`rig_laws`), and a controlled reference for a forecast of the passive car (on a
+    passive rig the methods other than ``assembly`` forecast the car the rig measured,
+    whatever the law: a skyhook reference had given ``paper`` 46 % heave error for 9 %)."""
     others = [m for m in ([methods] if isinstance(methods, str) else methods) if m != "assembly"]
-    passive = not any(records.corners[c].active for c in CORNERS)
-    if _no_passive(controller) is not None and passive and others:
+    active = [c for c in CORNERS if records.corners[c].active]
+    if active and _no_passive(controller) is None:
+        raise InputError(
+            f"direct simulation: the rig's corners {', '.join(active)} are active (rig.toml "
+            "active = true): give the control law they ran (controller / --controller) for "
+            "the reference"
+        )
+    rig_laws(records, controller)  # laws per corner must name the active corners
+    if _no_passive(controller) is not None and not active and others:
         raise InputError(
             f"controller: the rig is passive, so the {', '.join(others)} forecast is of the "
             "passive car and cannot be compared with the car under a law; give the law to "

@@ -417,7 +417,12 @@ def read_rig(directory: str | Path, resample: bool = False) -> RigRecords:
         vehicle_source=meta.get("vehicle_source", ""),
         vehicle_digest=meta.get("vehicle_digest", ""),
         virtual=meta.get("virtual", False),
-        metadata={"directory": str(directory), "resampled": resample, "time_origin": origin},
+        metadata={
+            "directory": str(directory),
+            "resampled": resample,
+            "time_origin": origin,
+            "files": {c: str((directory / parsed[c][0]["file"]).resolve()) for c in CORNERS},
+        },
     )
 
 

@@ -69,8 +69,8 @@ def run(args: argparse.Namespace) -> int:
         controller = parse_controller(args.controller)
     from ridecast.files import prepare_directory
 
-    out = Path(args.out)
-    made = not out.exists()
+    out = Path(args.out).absolute()
+    made = [folder for folder in (out, *out.parents) if not folder.exists()]  # deepest first
     prepare_directory(out)  # a bad --out fails now, not after the run
     source = args.road_file or f"{args.road} seed {used_seed(args)}"
     description = (
@@ -88,8 +88,10 @@ def run(args: argparse.Namespace) -> int:
             description=description,
         )
     except BaseException:
-        if made and not any(out.iterdir()):
-            out.rmdir()  # a failed run (an unstable law, a bad road file) leaves no folder
+        for folder in made:  # a failed run (an unstable law, a bad road file) leaves none
+            if any(folder.iterdir()):
+                break
+            folder.rmdir()
         raise
     directory = rig.write_rig(records, args.out)
     summary = {"out": str(directory), "description": description, **rig.records_summary(records)}
