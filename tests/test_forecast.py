@@ -532,6 +532,8 @@ def test_a_law_runs_only_at_the_corners_the_rig_marks_active():
     # the reference's own checks, before any work: no law for an active rig, the wrong corners
     with pytest.raises(InputError, match="front_left, front_right are active"):
         fc.check_error_reference(records, None, "assembly")
+    with pytest.raises(InputError, match="passive, but the rig's corners front_left, front_ri"):
+        fc.forecast(records, vehicle, "assembly", controller=parse_controller("passive"))
     with pytest.raises(InputError, match="laws at front_left "):
         fc.check_error_reference(records, {"front_left": law}, "assembly")
     reference = fc.direct_simulation(records, vehicle, controller=law)

@@ -901,10 +901,15 @@ def rig_laws(records: RigRecords, controller: Any) -> Any:
     ``rig.toml`` declares active (``active = true``; the others were tested passive), or at
     all four of a passive rig (a law to forecast); a {corner: law} dict must name exactly
     the active corners of an active rig (any corners of a passive one); None is None."""
-    controller = _no_passive(controller)
-    if controller is None:
-        return None
     active = [c for c in CORNERS if records.corners[c].active]
+    given, controller = controller, _no_passive(controller)
+    if controller is None:
+        if given is not None and active:  # passive laws for corners the rig ran under one
+            raise InputError(
+                f"controller: passive, but the rig's corners {', '.join(active)} are active "
+                "(rig.toml active = true): give the control law they ran"
+            )
+        return None
     if isinstance(controller, dict):
         named = [c for c in CORNERS if controller.get(c) is not None]
         if active and named != active:
