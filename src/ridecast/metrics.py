@@ -1137,18 +1137,18 @@ def ride_summary(
                     lifting[corner] = float(np.max(lift_off))
     if lifting:
         runs = int(np.prod(next(iter(data.values())).shape[:-1]))
-        text = lift_off_warning(lifting)
-        if runs > 1:
-            text = text.replace(" %): ", f" %, the largest of {runs} realisations): ", 1)
-        warnings.warn(text, RidecastWarning, stacklevel=2)
+        note = f"the largest of {runs} realisations" if runs > 1 else ""
+        warnings.warn(lift_off_warning(lifting, note=note), RidecastWarning, stacklevel=2)
     return summary
 
 
-def lift_off_warning(fractions: Mapping[str, float], prefix: str = "") -> str:
+def lift_off_warning(fractions: Mapping[str, float], prefix: str = "", note: str = "") -> str:
     """The warning for tyres that would lift off: ``fractions`` maps each corner (or each
     control law, with ``prefix="under "``) to the fraction of the samples
-    (:func:`lift_off_fraction`; the largest over realisations, or over the corners)."""
+    (:func:`lift_off_fraction`), ``note`` says which figure it is (e.g. the largest of the
+    realisations)."""
     listed = ", ".join(f"{prefix}{name} {100.0 * share:.3g} %" for name, share in fractions.items())
+    listed += f", {note}" if note else ""
     return (
         f"the tyres would lift off (total load below zero) in part of the samples ({listed}): "
         "the linear model holds a tyre to the road in tension there, so those results are not "

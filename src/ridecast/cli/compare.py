@@ -180,7 +180,9 @@ def run(args: argparse.Namespace) -> int:
     lifting = {spec: figures["lift_off_fraction"] for spec, figures in results.items()}
     lifting = {spec: share for spec, share in lifting.items() if share and share > LIFT_OFF_WARNING}
     if lifting:
-        print(f"ridecast compare: warning: {lift_off_warning(lifting, 'under ')}", file=sys.stderr)
+        note = "means over realisations" if (inputs.n_realizations or 1) > 1 else ""
+        text = lift_off_warning(lifting, "under ", note)
+        print(f"ridecast compare: warning: {text}", file=sys.stderr)
     run_info = run_description(args, model, inputs.time, inputs.dt, inputs.n_realizations or 1)
     if args.json:
         document = {
