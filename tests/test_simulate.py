@@ -529,3 +529,34 @@ def test_default_start_is_at_rest_on_the_road(wu2020, name):
     wheel = "front_left_wheel" if name != "half" else "front_wheel"
     states = simulate(model, WheelInputs(t, raised, np.zeros_like(raised)), include_states=True)
     assert np.allclose(states[wheel], 0.02, rtol=0, atol=1e-12)  # wheel sits on the road
+
+
+def test_api_arguments_are_checked_before_the_run(wu2020, tmp_path):
+    # Each had given a raw ValueError / AttributeError, silently wrong work, or a
+    # misleading "an input is not finite" about the initial state.
+    from ridecast.errors import RidecastWarning
+    from ridecast.road import road_wheel_inputs
+
+    model = models.build(wu2020, "quarter")
+    t = np.arange(50) * 1e-3
+    flat = WheelInputs(t, np.zeros((4, 50)), np.zeros((4, 50)))
+    for inputs in (None, {"time": t}):
+        with pytest.raises(InputError, match=r"is not ridecast\.road\.WheelInputs"):
+            simulate(model, inputs)
+    with pytest.raises(InputError, match="initial_state: must be an array of numbers"):
+        simulate(model, flat, initial_state="abc")
+    with pytest.raises(InputError, match="initial_state: contains NaN or infinite"):
+        simulate(model, flat, initial_state=[np.inf, 0.0, 0.0, 0.0])
+    for threads in (0, -1, "x", True):
+        with pytest.raises(InputError, match=r"threads = .*: must be a positive integer"):
+            simulate(model, flat, threads=threads)
+    # a uniform clock far from zero (1e5 s) is uniform: its steps differ by round-off only
+    clock = dataclasses.replace(flat, time=1e5 + t)
+    np.testing.assert_array_equal(simulate(model, clock).values, simulate(model, flat).values)
+    with pytest.raises(InputError, match="cannot read as a ridecast NetCDF file"):
+        Response.from_netcdf(tmp_path / "missing.nc")
+    # 1 m of road per step at 20 m/s skips its short wavelengths (wheel acceleration RMS
+    # 86 % low): the command line refuses it, the library warns
+    coarse = road_wheel_inputs(wu2020, 20.0, 2.0, dt=0.05, road="iso8608:C", seed=1)
+    with pytest.warns(RidecastWarning, match="wheels move 1 m per step"):
+        simulate(model, coarse)

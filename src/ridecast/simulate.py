@@ -69,6 +69,7 @@ import json
 import math
 import os
 import threading
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -78,7 +79,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from ridecast.errors import InputError
+from ridecast.errors import InputError, RidecastWarning
 
 HOLDS = ("foh", "zoh")
 
@@ -420,6 +421,8 @@ def _simulate_batch(
     rows = [rows[i] for i in used]
     if threads is None:
         threads = os.cpu_count() or 1
+    elif isinstance(threads, bool) or not isinstance(threads, int | np.integer) or threads < 1:
+        raise InputError(f"threads = {threads!r}: must be a positive integer (or None)")
     threads = max(1, min(int(threads), n_realizations // MIN_REALIZATIONS_PER_THREAD))
     args = (lifted, steps, n_states, rows, xi0, out)
     if threads == 1:
@@ -544,6 +547,14 @@ def lsim_foh(
 
 # --------------------------------------------------------------------------------------------
 # Response container
+
+
+def _numbers(values: Any, name: str) -> NDArray[np.float64]:
+    """``values`` as a float array, or an InputError naming ``name``."""
+    try:
+        return np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{name}: must be an array of numbers") from None
 
 
 def channel_unit(name: str) -> str:
@@ -687,8 +698,13 @@ class Response:
     def from_netcdf(cls, path: str | Path) -> Response:
         """Read a file written by :meth:`to_netcdf`."""
         xr = _xarray()
-        with xr.open_dataset(path) as dataset:
-            return cls.from_xarray(dataset.load())
+        try:
+            with xr.open_dataset(path) as dataset:
+                return cls.from_xarray(dataset.load())
+        except (OSError, ValueError) as error:
+            if isinstance(error, InputError):
+                raise
+            raise InputError(f"{path}: cannot read as a ridecast NetCDF file ({error})") from None
 
     def to_csv(self, path: str | Path, realization: int = 0) -> None:
         """One realisation as CSV: a comment line (``# ridecast response ...; attrs: {JSON}``),
@@ -917,12 +933,30 @@ def simulate(
     for attribute in ("state_space", "wheel_input_weights", "road_inputs", "channels"):
         if not hasattr(model, attribute):
             raise InputError(f"model {model!r}: not a ridecast LinearModel (no {attribute})")
-    time = np.asarray(wheel_inputs.time, dtype=float)
+    if not all(hasattr(wheel_inputs, name) for name in ("time", "vertical", "vertical_velocity")):
+        raise InputError(
+            f"wheel_inputs: {type(wheel_inputs).__name__} is not ridecast.road.WheelInputs "
+            "(time, vertical, vertical_velocity)"
+        )
+    time = _numbers(wheel_inputs.time, "wheel_inputs.time")
     if time.ndim != 1 or time.size < 2:
         raise InputError("wheel_inputs.time: needs at least two samples")
     dt = float(time[1] - time[0])
-    if not np.allclose(np.diff(time), dt, rtol=1e-9, atol=0.0):
-        raise InputError("wheel_inputs.time: the time step must be constant")
+    # steps equal to round-off: relative to dt, and to the times' own size (a clock at 1e5 s)
+    rounding = 8 * np.finfo(float).eps * float(np.max(np.abs(time)))
+    if not (dt > 0 and np.allclose(np.diff(time), dt, rtol=1e-9, atol=rounding)):
+        raise InputError("wheel_inputs.time: the time step must be constant and positive")
+    speed = float(getattr(wheel_inputs, "speed", 0.0) or 0.0)
+    if speed > 0:
+        from ridecast.road.wheels import coarse_time_step
+
+        coarse = coarse_time_step(dt, speed)
+        if coarse is not None:  # the command line refuses it; the library says it
+            warnings.warn(
+                f"wheel_inputs: {coarse}: the inputs skip (alias) the road between samples",
+                RidecastWarning,
+                stacklevel=2,
+            )
     lateral = getattr(wheel_inputs, "lateral", None)
     mapping, _ = _input_map(model, lateral is not None)
     use_lateral = mapping.shape[1] == 16
@@ -934,7 +968,7 @@ def simulate(
         array = getattr(wheel_inputs, name, None)
         if array is None:
             raise InputError(f"wheel_inputs.{name}: missing")
-        value = np.asarray(array, dtype=float)
+        value = _numbers(array, f"wheel_inputs.{name}")
         if value.ndim == 2:
             value = value[None]
         if value.ndim != 3 or value.shape[1:] != (4, time.size):
@@ -970,7 +1004,9 @@ def simulate(
         start = np.concatenate([a[:, :, 0] for a in inputs], axis=1) @ mapping.T
         x_start = static_state(model, start[:, : len(model.road_inputs)].T).T
     else:
-        x_start = np.asarray(initial_state, dtype=float)
+        x_start = _numbers(initial_state, "initial_state")
+        if not np.all(np.isfinite(x_start)):
+            raise InputError("initial_state: contains NaN or infinite values")
         if x_start.shape not in ((n_states,), (n_realizations, n_states)):
             raise InputError(
                 f"initial_state: shape {x_start.shape} must be ({n_states},) or "
