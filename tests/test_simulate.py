@@ -560,3 +560,21 @@ def test_api_arguments_are_checked_before_the_run(wu2020, tmp_path):
     coarse = road_wheel_inputs(wu2020, 20.0, 2.0, dt=0.05, road="iso8608:C", seed=1)
     with pytest.warns(RidecastWarning, match="wheels move 1 m per step"):
         simulate(model, coarse)
+
+
+def test_csv_files_that_cannot_round_trip_are_refused(tmp_path):
+    # A comma in a channel name had been written and then not read back; bad attrs JSON was
+    # called "not a numeric CSV table", attrs that are no object a TypeError, a header
+    # without rows a numpy warning and then a column count.
+    with pytest.raises(InputError, match="cannot hold a comma"):
+        Response(np.arange(3.0), ["a,b"], np.zeros((1, 1, 3)), {}).to_csv(tmp_path / "x.csv")
+    cases = {
+        "# ridecast response; attrs: {bad\ntime,a\n0,1\n": "line 1: attrs are not JSON",
+        "# ridecast response; attrs: [1, 2]\ntime,a\n0,1\n": "attrs must be a JSON object",
+        "time,a,b\n": "no rows of numbers after the header",
+    }
+    for number, (text, message) in enumerate(cases.items()):
+        path = tmp_path / f"bad{number}.csv"
+        path.write_text(text)
+        with pytest.raises(InputError, match=message):
+            Response.from_csv(path)

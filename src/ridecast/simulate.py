@@ -714,6 +714,9 @@ class Response:
         exactly, attributes included.
         """
         self._check_realization(realization)
+        bad = [c for c in self.channels if "," in c or "\n" in c]
+        if bad:  # the header could not be read back
+            raise InputError(f"channels {bad!r}: a CSV column name cannot hold a comma or newline")
         table = np.column_stack([self.time, self.values[realization].T])
         comment = (
             f"# ridecast response, realisation {realization}; SI units, angles in rad; "
@@ -730,24 +733,28 @@ class Response:
         """Read a file written by :meth:`to_csv` (one realisation; a file without its
         comment line too)."""
         path = Path(path)
-        attrs: dict[str, Any] = {}
+        attrs: Any = {}
         try:
             with path.open(encoding="utf-8") as handle:
                 line = handle.readline()
                 if line.startswith("#"):
                     _, found, text = line.partition("attrs: ")
-                    if found:
-                        try:
-                            attrs = json.loads(text)
-                        except ValueError:
-                            raise InputError(f"{path}, line 1: attrs are not JSON") from None
+                    attrs = json.loads(text) if found else {}
                     line = handle.readline()
                 header = line.strip().split(",")
-                table = np.loadtxt(handle, delimiter=",", ndmin=2)
+                with warnings.catch_warnings():  # an empty table is said below, not warned
+                    warnings.simplefilter("ignore", UserWarning)
+                    table = np.loadtxt(handle, delimiter=",", ndmin=2)
         except OSError as error:
             raise InputError(f"{path}: cannot read ({error.strerror})") from None
+        except json.JSONDecodeError:
+            raise InputError(f"{path}, line 1: attrs are not JSON") from None
         except ValueError as error:
             raise InputError(f"{path}: not a numeric CSV table ({error})") from None
+        if not isinstance(attrs, dict):
+            raise InputError(f"{path}, line 1: attrs must be a JSON object")
+        if table.size == 0:
+            raise InputError(f"{path}: no rows of numbers after the header")
         header = [h.strip() for h in header]
         if not header or header[0] != "time":
             raise InputError(f"{path}, line 1: the first column must be 'time'")
