@@ -578,3 +578,23 @@ def test_csv_files_that_cannot_round_trip_are_refused(tmp_path):
         path.write_text(text)
         with pytest.raises(InputError, match=message):
             Response.from_csv(path)
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        # each had been a raw LinAlgError, ValueError or TypeError
+        ({"A": [[np.nan]]}, "A, B: contain NaN or infinite"),
+        ({"A": "x"}, "A: must be an array of numbers"),
+        ({"D": np.zeros((2, 2))}, r"D \(2, 2\): needs shape \(1, 1\)"),
+        ({"x0": np.zeros((3, 1))}, r"does not match the inputs' batch \(2,\)"),
+        ({"rates": [0]}, r"rates: 0 must be a pair \(rate, value\)"),
+    ],
+)
+def test_lsim_foh_arguments_are_input_errors(change, message):
+    arguments = {"A": [[-1.0]], "B": [[1.0]], "C": [[1.0]], "D": [[0.0]], "x0": None}
+    rates = change.pop("rates", ())
+    arguments.update(change)
+    u = np.zeros((2, 1, 5))
+    with pytest.raises(InputError, match=message):
+        lsim_foh(*(arguments[k] for k in "ABCD"), u, 1e-3, arguments["x0"], rates=rates)

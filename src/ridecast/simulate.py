@@ -147,17 +147,23 @@ def discretize(
         matrix exponential of the augmented matrix (module docstring); a ``rate`` column's
         Gamma_1 / h moves to its ``value`` column (minus now, plus next).
     """
-    a = np.asarray(A, dtype=float)
-    b = np.asarray(B, dtype=float)
+    a = _numbers(A, "A")
+    b = _numbers(B, "B")
     if b.ndim == 1:
         b = b[:, None]
-    n, p = b.shape
-    if a.shape != (n, n):
+    if b.ndim != 2 or a.shape != (b.shape[0], b.shape[0]):
         raise InputError(f"A {a.shape} and B {b.shape}: A must be square with B's row count")
+    n, p = b.shape
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+        raise InputError("A, B: contain NaN or infinite values")
     dt = _check_dt(dt)
     if hold not in HOLDS:
         raise InputError(f"hold = {hold!r}: must be one of {', '.join(HOLDS)}")
-    for rate, value in rates:
+    for pair in rates:
+        try:
+            rate, value = (int(i) for i in pair)
+        except (TypeError, ValueError):
+            raise InputError(f"rates: {pair!r} must be a pair (rate, value) of inputs") from None
         if not (0 <= rate < p and 0 <= value < p and rate != value):
             raise InputError(f"rates: ({rate}, {value}) must be two different inputs of {p}")
     if hold == "zoh":
@@ -504,21 +510,24 @@ def lsim_foh(
     >>> bool(np.allclose(y[0], t - 1 + np.exp(-t), rtol=0, atol=1e-13))
     True
     """
-    a = np.atleast_2d(np.asarray(A, dtype=float))
-    b = np.asarray(B, dtype=float)
-    c = np.atleast_2d(np.asarray(C, dtype=float))
-    d = np.asarray(D, dtype=float)
+    a = np.atleast_2d(_numbers(A, "A"))
+    b = _numbers(B, "B")
+    c = np.atleast_2d(_numbers(C, "C"))
+    d = _numbers(D, "D")
     n = a.shape[0]
     if b.ndim == 1:
         b = b[:, None]
     p = b.shape[1]
-    if c.shape[1] != n:
+    if c.ndim != 2 or c.shape[1] != n:
         raise InputError(f"C {c.shape}: needs {n} columns (the states)")
     q = c.shape[0]
     if d.size == 0 or (d.ndim == 0 and d == 0):
         d = np.zeros((q, p))
-    d = np.broadcast_to(d, (q, p)).astype(float)
-    u = np.asarray(u, dtype=float)
+    try:
+        d = np.broadcast_to(d, (q, p)).astype(float)
+    except ValueError:
+        raise InputError(f"D {d.shape}: needs shape ({q}, {p}) (outputs x inputs)") from None
+    u = _numbers(u, "u")
     if u.ndim < 2 or u.shape[-2] != p:
         raise InputError(f"u: shape {u.shape} must be (..., {p}, n_time), n_inputs = {p}")
     if u.shape[-1] < 1:
@@ -530,10 +539,15 @@ def lsim_foh(
     disc = discretize(a, b, dt, hold, rates)
     x_start = None
     if x0 is not None:
-        x_start = np.asarray(x0, dtype=float)
-        if x_start.shape[-1:] != (n,):
-            raise InputError(f"x0: shape {x_start.shape} must end in the {n} states")
-        x_start = np.broadcast_to(x_start, (*batch_shape, n)).reshape(-1, n)
+        x_start = _numbers(x0, "x0")
+        if x_start.shape[-1:] != (n,) or not np.all(np.isfinite(x_start)):
+            raise InputError(f"x0: shape {x_start.shape} must end in the {n} states, all finite")
+        try:
+            x_start = np.broadcast_to(x_start, (*batch_shape, n)).reshape(-1, n)
+        except ValueError:
+            raise InputError(
+                f"x0: shape {x_start.shape} does not match the inputs' batch {batch_shape}"
+            ) from None
     c_all, d_all = c, d
     if return_states:
         c_all = np.vstack([c, np.eye(n)])
