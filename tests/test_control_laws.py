@@ -191,3 +191,14 @@ def test_semi_active_damper_replaces_the_passive_damper(wu2020, name, corner):
         passive.damping_matrix - fitted.damping_matrix, c_passive * np.outer(g, g), atol=1e-9
     )
     np.testing.assert_array_equal(passive.stiffness_matrix, fitted.stiffness_matrix)
+
+
+def test_active_laws_drop_the_passive_parts():
+    # one rule for rig and forecast: a Passive law or a None entry is a passive corner
+    from ridecast.control import Passive, Skyhook, active_laws
+
+    sky = Skyhook(c_sky=2500.0)
+    assert active_laws(None) is None and active_laws(Passive()) is None
+    assert active_laws(sky) is sky
+    assert active_laws({"front_left": Passive(), "rear_left": None}) is None
+    assert active_laws({"front_left": sky, "front_right": Passive()}) == {"front_left": sky}

@@ -885,24 +885,15 @@ def _identified_vehicle(
     return vehicle.replace(corners=corners), residuals, identified, warnings
 
 
-def _no_passive(controller: Any) -> Any:
-    """``controller`` with passive laws as None (a passive corner), None if nothing is left."""
-    from ridecast.control.laws import Passive
-
-    if isinstance(controller, dict):
-        laws = {c: law for c, law in controller.items() if law is not None}
-        laws = {c: law for c, law in laws.items() if not isinstance(law, Passive)}
-        return laws or None
-    return None if isinstance(controller, Passive) else controller
-
-
 def rig_laws(records: RigRecords, controller: Any) -> Any:
     """The control law(s) of the full car for rig ``records``: one law runs at the corners
     ``rig.toml`` declares active (``active = true``; the others were tested passive), or at
     all four of a passive rig (a law to forecast); a {corner: law} dict must name exactly
     the active corners of an active rig (any corners of a passive one); None is None."""
     active = [c for c in CORNERS if records.corners[c].active]
-    given, controller = controller, _no_passive(controller)
+    from ridecast.control.laws import active_laws
+
+    given, controller = controller, active_laws(controller)
     if controller is None:
         if given is not None and active:  # passive laws for corners the rig ran under one
             raise InputError(
@@ -1031,16 +1022,18 @@ def check_error_reference(records: RigRecords, controller: Any, methods: Any) ->
     (:func:`rig_laws`), and a controlled reference for a forecast of the passive car (on a
     passive rig the methods other than ``assembly`` forecast the car the rig measured,
     whatever the law: a skyhook reference had given ``paper`` 46 % heave error for 9 %)."""
+    from ridecast.control.laws import active_laws
+
     others = [m for m in ([methods] if isinstance(methods, str) else methods) if m != "assembly"]
     active = [c for c in CORNERS if records.corners[c].active]
-    if active and _no_passive(controller) is None:
+    if active and active_laws(controller) is None:
         raise InputError(
             f"direct simulation: the rig's corners {', '.join(active)} are active (rig.toml "
             "active = true): give the control law they ran (controller / --controller) for "
             "the reference"
         )
     rig_laws(records, controller)  # laws per corner must name the active corners
-    if _no_passive(controller) is not None and not active and others:
+    if active_laws(controller) is not None and not active and others:
         raise InputError(
             f"controller: the rig is passive, so the {', '.join(others)} forecast is of the "
             "passive car and cannot be compared with the car under a law; give the law to "

@@ -1058,12 +1058,11 @@ def virtual_rig(
     )
     if controllers is None:
         controllers = {corner: controller for corner in CORNERS}
-    from ridecast.control.laws import Passive
+    from ridecast.control.laws import active_laws
 
     # A passive "law" is a passive corner: tested passive, so marked active = false.
-    controllers = {
-        corner: None if isinstance(law, Passive) else law for corner, law in controllers.items()
-    }
+    laws = active_laws(controllers) or {}
+    controllers = {corner: laws.get(corner) for corner in CORNERS}
     from ridecast.road.generate import random_generator
 
     rng = random_generator(seed)

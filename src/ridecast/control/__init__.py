@@ -32,6 +32,7 @@ from ridecast.control.laws import (
     OnOffSkyhook,
     Passive,
     Skyhook,
+    active_laws,
     limit_force,
     parse_controller,
 )
@@ -71,6 +72,7 @@ __all__ = [
     "Passive",
     "Plant",
     "Skyhook",
+    "active_laws",
     "actuator_energy",
     "actuator_report",
     "actuator_summary",

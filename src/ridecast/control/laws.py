@@ -38,7 +38,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -372,6 +372,15 @@ LAWS: dict[str, type[Law]] = {
     for cls in (Passive, Skyhook, Groundhook, Hybrid, OnOffSkyhook, ContinuousSkyhook, LQR)
 }
 ACTUATOR_PARAMETERS = ("f_max", "f_min", "time_constant")
+
+
+def active_laws(controller: Any) -> Any:
+    """``controller`` (a law, {corner: law} or None) without its passive parts: a
+    :class:`Passive` law or a None entry is a passive corner; None if no law is left."""
+    if isinstance(controller, dict):
+        laws = {c: law for c, law in controller.items() if law is not None}
+        return {c: law for c, law in laws.items() if not isinstance(law, Passive)} or None
+    return None if isinstance(controller, Passive) else controller
 
 
 def law_parameters(cls: type[Law]) -> list[str]:
