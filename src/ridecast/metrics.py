@@ -542,7 +542,7 @@ def dynamic_load_coefficient(tire_force: ArrayLike, static_load: ArrayLike) -> N
         Static tyre load [N], > 0, broadcastable to the leading axes of ``tire_force``.
     """
     force, static = _tire_force_and_load(tire_force, static_load)
-    return rms(force) / static
+    return _rms(force) / static
 
 
 def lift_off_fraction(tire_force: ArrayLike, static_load: ArrayLike) -> NDArray[np.float64]:
@@ -553,7 +553,11 @@ def lift_off_fraction(tire_force: ArrayLike, static_load: ArrayLike) -> NDArray[
     tyre pulls the wheel down instead of leaving the road: the run is then that of a tyre
     glued to the road, not of the car. Arguments as :func:`dynamic_load_coefficient`.
     """
-    force, static = _tire_force_and_load(tire_force, static_load)
+    return _lift_off_fraction(*_tire_force_and_load(tire_force, static_load))
+
+
+def _lift_off_fraction(force: NDArray[np.float64], static: NDArray[np.float64]) -> NDArray:
+    """:func:`lift_off_fraction` of a checked force and load (:func:`_tire_force_and_load`)."""
     return np.mean(force < -np.asarray(static)[..., None], axis=-1)
 
 
@@ -1125,10 +1129,11 @@ def ride_summary(
             load = static_tire_loads.get(name, static_tire_loads.get(corner))
             if load is not None:
                 try:
-                    coefficient = dynamic_load_coefficient(x, load)
+                    force, static = _tire_force_and_load(x, load)  # checked once for both
                 except InputError as error:
                     raise InputError(f"static_tire_loads[{corner!r}]: {error}") from None
-                lift_off = lift_off_fraction(x, load)
+                coefficient = _rms(force) / static
+                lift_off = _lift_off_fraction(force, static)
                 summary["tire"][name] = {
                     "dynamic_load_coefficient": _plain(coefficient),
                     "lift_off_fraction": _plain(lift_off),
