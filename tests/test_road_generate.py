@@ -22,7 +22,12 @@ from ridecast.road import (
     shaping_filter_track,
     track_coherence,
 )
-from ridecast.road.generate import generated_band, harmonic_grid, synthesis_period
+from ridecast.road.generate import (
+    filter_aliasing,
+    generated_band,
+    harmonic_grid,
+    synthesis_period,
+)
 
 DX = 0.05
 LONG = 10_000.0  # m: 50 Welch segments of 200 m (resolution 0.005 cycles/m)
@@ -312,6 +317,46 @@ def test_filter_matches_psd_and_iso_fit(road_class):
     assert waviness == pytest.approx(2.0, abs=0.1)
 
 
+def test_filter_aliasing_matches_the_sampled_psd():
+    # The sampled filter road's PSD is the continuous one times (pi n dx / sin(pi n dx))^2
+    # (the n^-2 tail folded in; exact as n_c -> 0, and n_c = 0.011 << n here). At dx = 0.25 m
+    # that is x 1.23-2.3 over 1-1.9 cycles/m, measured by Welch on an independent road.
+    dx = 0.25
+    with pytest.warns(RidecastWarning, match="folds into the samples"):
+        batch = iso8608_profiles(
+            "C", LONG, dx, realizations=4, seed=34, method="filter", correlation="independent"
+        )
+    frequency, psd = profile_psd(batch.left, dx)
+    upper = (frequency >= 1.0) & (frequency <= 1.9)
+    factor = np.array([filter_aliasing(n, dx) for n in frequency[upper]])
+    assert factor.min() > 1.2 and factor.max() > 2.0  # a test of the factor, not of 1
+    ratio = psd[upper] / (_filter_psd(frequency[upper], 256e-6) * factor)
+    # 4 x 99 Welch averages: ~5 % per bin, the mean over ~180 bins ~0.4 %; 3 % allows the
+    # Hann window's leakage and the n_c term.
+    assert np.mean(ratio) == pytest.approx(1.0, abs=0.03)
+    assert filter_aliasing(2.0, dx) == np.inf  # at the Nyquist frequency: no continuous PSD
+
+
+def test_filter_aliasing_warning_and_its_advice():
+    # Default band top 2.83 cycles/m: dx = 0.1 m lifts the PSD by (0.889 / sin 0.889)^2 - 1
+    # = 31 %; the advised dx keeps it within 10 % and one just above does not.
+    with pytest.warns(
+        RidecastWarning,
+        match=r"31 % above ISO 8608 at 2\.83 cycles/m.*"
+        r"dx <= 0\.0598 m keeps it within 10 %",
+    ):
+        iso8608_profile("C", 100.0, 0.1, seed=1, method="filter")
+    assert filter_aliasing(2.83, 0.0598) - 1.0 < 0.10 < filter_aliasing(2.83, 0.0599) - 1.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        iso8608_profile("C", 5.98, 0.0598, seed=1, method="filter")
+        iso8608_profile("C", 100.0, 0.5, seed=1, band=(0.011, 0.3), method="filter")  # x 1.08
+    with pytest.warns(RidecastWarning, match="folds into the samples"):
+        iso8608_profile("C", 6.0, 0.06, seed=1, method="filter")
+    with pytest.warns(RidecastWarning, match="31 % above ISO 8608 at 2.83"):
+        ShapingFilterRoad("C", dx=0.1)  # a stream has no band: checked at the default's top
+
+
 def test_filter_variance():
     # Stationary variance pi G_d(n0) n0^2 / (2 n_c): exact for the AR(1) recursion.
     batch = iso8608_profiles(
@@ -470,7 +515,9 @@ def test_a_band_clipped_at_the_nyquist_frequency_warns():
     assert generated_band((0.011, 2.83), 0.5, "filter") == (0.011, 2.83)  # not band-limited
     frequency, psd = profile_psd(road.left, 0.5)
     assert psd[frequency > 1.0].size == 0  # nothing above the Nyquist frequency to hold
-    iso8608_profile("C", 100.0, 0.5, seed=1, method="filter")  # no band to clip: no warning
+    # No band to clip, but the filter's spectrum folds into the samples (see below).
+    with pytest.warns(RidecastWarning, match=r"2\.83 cycles/m lies above its Nyquist frequency 1 "):
+        iso8608_profile("C", 100.0, 0.5, seed=1, method="filter")
 
 
 @pytest.mark.parametrize(

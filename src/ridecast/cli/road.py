@@ -62,7 +62,8 @@ def register(subparsers) -> None:
         default=None,
         metavar=("LOW", "HIGH"),
         help="spatial band [cycles/m] (default 0.011 2.83, ISO 8608's octave bands); with "
-        "--method filter LOW is the filter's corner and HIGH is not used",
+        "--method filter LOW is the filter's corner and HIGH only the frequency up to which its "
+        "aliasing is checked",
     )
     source.add_argument(
         "--seed", type=int, default=None, help=f"random seed (reproducible profile; {DEFAULT_SEED})"
@@ -136,8 +137,8 @@ def run(args: argparse.Namespace) -> int:
                 "road",
                 "--band with --method filter: the shaping filter is not band-limited; "
                 f"{args.band[0]:g} cycles/m is its corner, below which its PSD flattens (20 % "
-                f"under ISO 8608 at twice the corner), and {args.band[1]:g} is not used "
-                "(--method harmonic keeps a band)",
+                f"under ISO 8608 at twice the corner), and {args.band[1]:g} only the frequency "
+                "up to which its aliasing is checked (--method harmonic keeps a band)",
             )
         for name, default in GENERATION.items():
             if getattr(args, name) is None:

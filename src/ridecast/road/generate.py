@@ -43,8 +43,9 @@ Two generators, one target spectrum G_d(n) (:func:`ridecast.road.spectrum.iso860
     supports w = 2 only. Below n_c its PSD flattens; above, it falls as n^-2, and the
     sampled process adds its aliases near the Nyquist frequency 1 / (2 dx): (pi n dx /
     sin(pi n dx))^2 times the continuous PSD, +7 % at 2.83 cycles/m for dx = 5 cm, x 2.47 at
-    the Nyquist frequency. Its variance, pi G_d(n0) n0^2 / (2 n_c), is 1.58 times the
-    harmonic road's over the default band (class C: 3.66e-4 against 2.32e-4 m^2): its
+    the Nyquist frequency (:func:`filter_aliasing`; a road lifted more than 10 % at the band's
+    upper limit warns, :data:`FILTER_ALIASING`). Its variance, pi G_d(n0) n0^2 / (2 n_c), is
+    1.58 times the harmonic road's over the default band (class C: 3.66e-4 against 2.32e-4 m^2): its
     response spectra match the frequency domain's (:mod:`ridecast.frequency`, band-limited)
     inside the band, its RMS values do not.
     :class:`ShapingFilterRoad` streams it in chunks of any size.
@@ -87,7 +88,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import fft
 
-from ridecast.errors import InputError, RidecastWarning
+from ridecast.errors import InputError, RidecastWarning, user_stacklevel
 from ridecast.names import DEFAULT_SEED
 from ridecast.road.profile import RoadProfile
 from ridecast.road.spectrum import (
@@ -477,6 +478,47 @@ def _check_filter_waviness(waviness: float) -> None:
         )
 
 
+#: Largest excess of the sampled shaping filter's PSD over ISO 8608 by aliasing, at the
+#: band's upper limit, that passes without a warning (:func:`filter_aliasing`): +10 %, a
+#: fraction of one class's factor of 4 in G_d(n_0) (the default dx = 5 cm gives +7 %).
+FILTER_ALIASING = 0.10
+
+
+def filter_aliasing(frequency: float, dx: float) -> float:
+    """(pi n dx / sin(pi n dx))^2: the sampled shaping filter's PSD over the continuous one
+    at spatial frequency ``n`` = ``frequency`` [cycles/m] below the Nyquist frequency
+    1 / (2 dx) (the aliases of the n^-2 spectrum folded into the samples; see the module
+    docstring), inf at or above it."""
+    phase = np.pi * frequency * dx
+    return math.inf if phase >= 0.5 * np.pi else (phase / math.sin(phase)) ** 2
+
+
+def _warn_filter_aliasing(upper: float, dx: float) -> None:
+    """Warn when aliasing lifts the filter road's PSD more than :data:`FILTER_ALIASING` at
+    ``upper`` [cycles/m] (the band's upper limit), naming the dx that keeps it within."""
+    excess = filter_aliasing(upper, dx) - 1.0
+    if excess <= FILTER_ALIASING:
+        return
+    from scipy.optimize import brentq  # lazy: only on this warning's path
+
+    # The phase pi n dx at which the excess is FILTER_ALIASING (0.532 for 10 %).
+    phase = brentq(lambda x: filter_aliasing(x / np.pi, 1.0) - 1.0 - FILTER_ALIASING, 1e-3, 1.5)
+    where = (
+        f"{100.0 * excess:.0f} % above ISO 8608 at {upper:g} cycles/m"
+        if math.isfinite(excess)
+        else f"{upper:g} cycles/m lies above its Nyquist frequency {0.5 / dx:g} cycles/m"
+    )
+    warnings.warn(
+        f"method='filter' at dx = {dx:g} m: the sampled shaping filter is not band-limited "
+        f"and its spectrum folds into the samples ((pi n dx / sin(pi n dx))^2 times ISO 8608): "
+        f"{where}, and a fit reads a lower waviness; dx <= "
+        f"{round_down(phase / (np.pi * upper)):g} m keeps it within "
+        f"{100.0 * FILTER_ALIASING:.0f} % up to {upper:g} cycles/m",
+        RidecastWarning,
+        stacklevel=user_stacklevel(),
+    )
+
+
 def _filter_pair(
     rng: np.random.Generator,
     n_realizations: int,
@@ -607,6 +649,7 @@ class ShapingFilterRoad:
         _check_grid(dx, dx)
         self.dx = float(dx)
         self.corner = _check_corner(corner)
+        _warn_filter_aliasing(DEFAULT_BAND[1], self.dx)
         self.correlation = correlation
         self._rng = random_generator(seed)
         self._last: list[float | None] = [None, None]
@@ -699,6 +742,7 @@ def iso8608_profiles(
             )
     else:
         _check_filter_waviness(waviness)
+        _warn_filter_aliasing(band[1], dx)
     # tracks[2 j], tracks[2 j + 1]: left and right of level j (vertical, then lateral).
     tracks = np.empty((2 * len(levels), realizations, n_points))
     if method == "harmonic":
