@@ -118,7 +118,7 @@ from numpy.typing import NDArray
 
 from ridecast.errors import InputError
 from ridecast.names import FORECAST_METHODS
-from ridecast.rig import RigRecords, _lsim
+from ridecast.rig import RigRecords
 from ridecast.road import spline_rate
 from ridecast.vehicle import CORNERS, PAPER_CORNER_INDEX, Vehicle
 
@@ -602,9 +602,11 @@ def _naive(records: RigRecords, vehicle: Vehicle) -> NDArray[np.float64]:
 
 def _forces(records: RigRecords, vehicle: Vehicle) -> dict[str, NDArray[np.float64]]:
     from ridecast.models import body_model
+    from ridecast.simulate import lsim_foh
 
     ss = body_model(vehicle).state_space(actuators=True)
-    outputs = _lsim(ss, records.time, records.forces())
+    dt = float(records.time[1] - records.time[0])  # RigRecords: one uniform time base
+    outputs = lsim_foh(ss.A, ss.B, ss.C, ss.D, records.forces(), dt)
     out = dict(zip(ss.outputs, outputs, strict=True))
     body = np.vstack([out["heave_acc"], out["roll_acc"], out["pitch_acc"]])
     channels = _body_channels(vehicle, records.time, body)
