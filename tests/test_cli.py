@@ -24,27 +24,30 @@ def test_parser_does_not_import_numpy():
 
 
 @pytest.mark.parametrize(
-    "argv",
+    ("argv", "message"),
     [
-        ["modes", "--vehicle", "no_such_car"],
-        ["road", "--class", "Z"],
-        ["simulate", "--road", "iso8608:C", "--speed", "-3"],
-        ["compare", "--road", "iso8608:C", "--controllers", "skyhook:c_sky=-1"],
-        ["decouple", "--vehicle", "no_such_car"],
-        ["rig", "--road", "iso8608:C", "--duration", "0", "--out", "never"],
-        ["rig", "--road", "iso8608:C", "--dt", "0.05", "--out", "never"],  # skips the road
-        ["forecast", "no_such_directory"],
-        ["case-study", "--speed", "-1", "--no-files"],
-        ["case-study", "--seed", "-1", "--no-files"],
-        ["case-study", "--no-files", "--out", "ignored"],
-        ["compare", "--road", "iso8608:C", "--controllers", ""],
+        (["modes", "--vehicle", "no_such_car"], "neither a preset"),
+        (["road", "--class", "Z"], "road class 'Z'"),
+        (["simulate", "--road", "iso8608:C", "--speed", "-3"], "--speed -3.0: must be"),
+        (["compare", "--road", "iso8608:C", "--controllers", "skyhook:c_sky=-1"], "c_sky [N s/m]"),
+        (["decouple", "--vehicle", "no_such_car"], "neither a preset"),
+        (["rig", "--road", "iso8608:C", "--duration", "0", "--out", "never"], "--duration 0.0:"),
+        # skips the road
+        (["rig", "--road", "iso8608:C", "--dt", "0.05", "--out", "never"], "1 m per step"),
+        (["forecast", "no_such_directory"], "does not exist"),
+        (["case-study", "--speed", "-1", "--no-files"], "speed = -1.0: must be"),
+        (["case-study", "--seed", "-1", "--no-files"], "seed = -1: must be"),
+        (["case-study", "--no-files", "--out", "ignored"], "--no-files writes nothing"),
+        (["compare", "--road", "iso8608:C", "--controllers", ""], "names no controller"),
     ],
 )
-def test_bad_input_exits_2_with_a_message(argv, capsys):
+def test_bad_input_exits_2_with_a_message(argv, message, capsys):
+    # Each case names its own rule: exit 2 alone had passed with the --speed and --duration
+    # checks removed (later checks then refused the run with "use --dt <= -0.0589 s").
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"ridecast {argv[0]}: error:")
-    assert "Traceback" not in err
+    assert message in err and "Traceback" not in err
 
 
 @pytest.mark.parametrize(

@@ -244,6 +244,17 @@ def test_rigid_body_from_vehicle():
 
 
 def test_models_corner_masses_unchanged_api():
-    # decouple reuses models.corner_masses for the vehicle-level numbers.
+    # decouple reuses models.corner_masses for the vehicle-level numbers; both are checked
+    # against the lever rule written out (the report had only been compared with the
+    # function it calls: a 1 % error in both passed).
     vehicle = load_vehicle("mpe2023")
-    assert dc.decoupling_report(vehicle).corner_masses == models.corner_masses(vehicle)
+    b = vehicle.body
+    along = {"front": b.cg_to_rear_axle, "rear": b.cg_to_front_axle}
+    across = {"left": b.cg_to_right_wheels, "right": b.cg_to_left_wheels}
+    by_hand = {
+        c: b.mass * along[c.split("_")[0]] / vehicle.wheelbase
+        * across[c.split("_")[1]] / vehicle.track_width
+        for c in CORNERS
+    }  # fmt: skip
+    for masses in (dc.decoupling_report(vehicle).corner_masses, models.corner_masses(vehicle)):
+        assert masses == pytest.approx(by_hand, rel=EXACT)

@@ -76,12 +76,26 @@ def test_virtual_rig_matches_hand_written_quarter_car(vehicle):
         assert np.hypot(*coefficients) == pytest.approx(expected, rel=5e-4)
 
 
-def test_suspension_force_is_newtons_law(records):
-    # On a quarter car the suspension is the only dynamic force on the sprung mass.
+def test_suspension_force_is_newtons_law(records, vehicle):
+    # On a quarter car the suspension is the only dynamic force on the sprung mass: the
+    # recorded force (m_s a_s) is the spring and damper's -k s - c s', s the travel, s' its
+    # spline rate. (It had been checked against m_s a_s, its own formula: a sprung
+    # acceleration 5 % off passed.) Tolerance: the spline rate's error (5e-5 at 10 Hz,
+    # 0.5 % at 30 Hz, test_road_velocity_is_fourth_order_accurate), measured 4e-4 of the
+    # peak force; 2e-3. The first and last samples are left out (the spline's end
+    # conditions: 1.4 % there).
+    from ridecast.road import spline_rate
+
     for corner in CORNERS:
-        record = records.corners[corner]
+        record, spec = records.corners[corner], vehicle.corners[corner]
+        rate = spline_rate(records.time, record.travel)
+        expected = -(spec.spring_stiffness * record.travel + spec.damping * rate)
         np.testing.assert_allclose(
-            record.suspension_force, record.sprung_mass * record.sprung_acc, rtol=1e-12
+            record.suspension_force[5:-5],
+            expected[5:-5],
+            rtol=0,
+            atol=2e-3 * np.abs(expected).max(),
+            err_msg=corner,
         )
 
 

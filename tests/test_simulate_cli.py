@@ -222,23 +222,25 @@ def test_road_file(tmp_path, capsys, wu2020):
 
 
 @pytest.mark.parametrize(
-    "argv",
+    ("argv", "message"),
     [
-        ["--road", "iso8608:Q"],
-        ["--road", "gauss:C"],
-        ["--road", "iso8608:C", "--speed", "-5"],
-        ["--road", "iso8608:C", "--duration", "0"],
-        ["--road", "iso8608:C", "--dt", "nan"],
-        ["--road", "iso8608:C", "--realizations", "0"],
-        ["--road", "iso8608:C", "--out", "result.txt"],
-        ["--road", "iso8608:C", "--model", "full8", "--corner", "front_left"],
-        ["--road-file", "missing.csv"],
+        (["--road", "iso8608:Q"], "road class 'Q'"),
+        (["--road", "gauss:C"], "must be iso8608:CLASS"),
+        (["--road", "iso8608:C", "--speed", "-5"], "--speed -5.0: must be"),
+        (["--road", "iso8608:C", "--duration", "0"], "--duration 0.0: must be"),
+        (["--road", "iso8608:C", "--dt", "nan"], "--dt nan: must be"),
+        (["--road", "iso8608:C", "--realizations", "0"], "--realizations 0: must be"),
+        (["--road", "iso8608:C", "--out", "result.txt"], "must end in .csv or .nc"),
+        (["--road", "iso8608:C", "--model", "full8", "--corner", "front_left"], "apply to --model"),
+        (["--road-file", "missing.csv"], "road file not found"),
     ],
 )
-def test_bad_options_exit_2(argv, capsys):
+def test_bad_options_exit_2(argv, message, capsys):
+    # The message names the rule (exit 2 alone passed with the --speed check removed).
     assert run(argv) == 2
     err = capsys.readouterr().err
     assert err.startswith("ridecast simulate: error:") and "Traceback" not in err
+    assert message in err
 
 
 @pytest.mark.parametrize(
