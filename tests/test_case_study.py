@@ -415,9 +415,17 @@ def test_every_body_dof_gets_its_own_mode():
     assert by_frequency[round(found["heave"], 3)].energy_share["heave"] > 0.4
     assert by_frequency[round(found["pitch"], 3)].energy_share["pitch"] > 0.5
     assert len({found["heave"], found["pitch"], found["roll"]}) == 3
-    assert body_mode_frequencies(modal.modes(full_car(car, seat=True)))["heave"] == (
-        pytest.approx(1.2405, abs=1e-4)
-    )
+    # On the preset the heave mode is the normal mode (scipy's eigh of K, M) with the largest
+    # heave share of its kinetic energy (it had been 1.2405 Hz, the code's own output); 1e-9:
+    # two eigensolvers on the same matrices, round-off.
+    import scipy.linalg
+
+    model = full_car(car, seat=True)
+    w2, shapes = scipy.linalg.eigh(model.stiffness_matrix, model.mass_matrix)
+    heave = model.dofs.index("heave")
+    share = (model.mass_matrix @ shapes)[heave] * shapes[heave]  # shapes^T M shapes = I
+    expected = np.sqrt(w2[np.argmax(share)]) / (2 * np.pi)
+    assert body_mode_frequencies(modal.modes(model))["heave"] == pytest.approx(expected, rel=1e-9)
 
 
 def test_psd_tables_do_not_follow_the_sample_rate():

@@ -235,7 +235,23 @@ def test_free_modes_of_the_body_model(wu2020):
     undamped, _ = normal_modes(model)
     assert list(undamped[:3]) == [0.0, 0.0, 0.0]
     assert seat.undamped_frequency_hz == pytest.approx(undamped[3], rel=1e-9)
-    assert seat.natural_frequency_hz == pytest.approx(3.2117, abs=1e-4)
+    # On a free body the seat's relative motion is a 1-DOF oscillator of the reduced mass of
+    # the seat and the body point under it (1 / m_p = 1 / m + y^2 / I_x + x^2 / I_y): |lambda|
+    # = sqrt(k / m_r), zeta = c / (2 sqrt(k m_r)) (it had been 3.2117 Hz, the code's own
+    # output); 1e-9: round-off (measured 1e-15).
+    assert seat.natural_frequency_hz == pytest.approx(_seat_on_free_body(wu2020)[0], rel=1e-9)
+    assert seat.damping_ratio == pytest.approx(_seat_on_free_body(wu2020)[1], rel=1e-9)
+
+
+def _seat_on_free_body(vehicle):
+    """Natural frequency [Hz] and damping ratio of a seat on a free rigid body, by hand."""
+    b, s = vehicle.body, vehicle.seat
+    point = 1 / b.mass + s.y**2 / b.roll_inertia + s.x**2 / b.pitch_inertia
+    reduced = 1 / (1 / s.mass + point)
+    return (
+        np.sqrt(s.stiffness / reduced) / (2 * np.pi),
+        s.damping / (2 * np.sqrt(s.stiffness * reduced)),
+    )
 
 
 def test_free_modes_without_any_spring(wu2020):
@@ -291,7 +307,8 @@ def test_modes_cli_prints_a_free_mode(monkeypatch, capsys, wu2020):
     monkeypatch.setattr(command, "build_model", lambda args: models.body_model(wu2020))
     assert main(["modes"]) == 0
     rows = [line.split() for line in capsys.readouterr().out.splitlines()[2:]]
-    assert [row[3] for row in rows] == ["free", "free", "free", "0.269"]
+    zeta = f"{_seat_on_free_body(wu2020)[1]:.3f}"  # 0.269
+    assert [row[3] for row in rows] == ["free", "free", "free", zeta]
     assert main(["modes", "--json"]) == 0
 
     def refuse(constant):

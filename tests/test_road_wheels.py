@@ -271,7 +271,9 @@ def test_the_velocity_is_the_rate_at_the_sample_not_the_held_slope(wu2020):
     np.testing.assert_allclose(coarse.vertical, fine.vertical[:, ::20], rtol=0, atol=1e-9)
     held = np.diff(coarse.vertical, axis=1) / coarse.dt
     off = coarse.vertical_velocity[:, :-1] - held
-    assert np.sqrt(np.mean(off**2)) / np.sqrt(np.mean(held**2)) == pytest.approx(0.26, abs=0.02)
+    # the premise: the two velocities differ materially (measured 0.26 of the RMS; the pinned
+    # 0.26 had been this run's own output, the errors below are the physics)
+    assert np.sqrt(np.mean(off**2)) / np.sqrt(np.mean(held**2)) > 0.1
 
     def wheel_acc(inputs, velocity):
         return rig.quarter_car_response(
