@@ -66,6 +66,7 @@ def test_quarter_car_frequencies_by_hand(study):
         omega2 = np.sort(np.linalg.eigvals(np.linalg.solve(m, stiffness)).real)
         expected = np.sqrt(omega2[0]) / (2 * np.pi)
         found = study.tables["table4"]["frequency_hz"][f"{axle}_quarter"]
+        # the same undamped eigenproblem, here by hand: round-off
         assert found == pytest.approx(expected, rel=1e-9)
         assert expected == pytest.approx(target, rel=0.005)
         assert abs(found / pole - 1) > 0.005  # the two are told apart
@@ -79,7 +80,8 @@ def test_table_2_is_the_records(study):
         before = study.full["passive"][f"{corner}_body_acc"]
         assert rows[corner]["max_after"] == pytest.approx(np.max(np.abs(after)))
         assert rows[corner]["std_before"] == pytest.approx(np.std(before))
-    # The paper's own difference column, recomputed: (14.44 - 13.15) / 14.44 = 8.9 %.
+    # The paper's own difference column, recomputed: (14.44 - 13.15) / 14.44 = 8.9 % (abs 0.05:
+    # the column's rounding to one decimal).
     assert rows["front_right"]["paper_max_difference_percent"] == pytest.approx(8.9, abs=0.05)
 
 
@@ -299,6 +301,8 @@ def test_tables_compare_the_noise_free_quarter_cars_while_the_forecasts_read_the
         assert numbers(noisy.tables[table]) == pytest.approx(numbers(study.tables[table]), 1e-12)
     corner = noisy.rigs["passive"].corners["front_left"].sprung_acc
     clean = noisy.quarter_cars["passive"].corners["front_left"].sprung_acc
+    # 401 samples: the sample s.d. of Gaussian noise scatters by 1 / sqrt(2 n) = 3.5 %; 10 %
+    # is about three of those
     assert np.std(corner - clean) == pytest.approx(0.5 * np.sqrt(np.mean(clean**2)), rel=0.1)
     assert noisy.errors != study.errors  # the forecasts did read the noisy records
     assert "rig noise 0.5 x RMS (the forecasts read the noisy records" in cs.format_tables(noisy)

@@ -187,6 +187,7 @@ def test_semi_active_damper_replaces_the_passive_damper(wu2020, name, corner):
     # removes exactly that (the half car's axle damper is the sum of its two corners).
     wheels = [c for c in wu2020.corners if c == corner or c.startswith(corner + "_")]
     c_passive = sum(wu2020.corners[c].damping for c in wheels)
+    # entries of O(1e4) N s/m subtracted: round-off of ~1e-12, 1e-9 with margin
     np.testing.assert_allclose(
         passive.damping_matrix - fitted.damping_matrix, c_passive * np.outer(g, g), atol=1e-9
     )

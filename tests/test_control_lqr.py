@@ -102,7 +102,8 @@ def test_road_reference_follows_a_road_offset(wu2020, reference):
     travel = y_static[ss.outputs.index("front_left_travel")]
     force = y_static[ss.outputs.index("front_left_actuator_force")]
     if reference == "road":
-        # Exact statics: zero to rounding (1e-12 m on a 0.05 m step).
+        # Exact statics: zero to rounding (1e-12 m on a 0.05 m step; through gains of up to
+        # 2e4 N/m, 2e-8 N of force).
         assert abs(travel) < 1e-12
         assert abs(force) < 1e-7
     else:

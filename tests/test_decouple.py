@@ -149,7 +149,9 @@ def test_corner_vertical_motion_is_paper_eqs_6_to_9_and_iso_rotation():
     literal = _paper_eqs_6_to_9(heave, pitch, dc.roll_to_paper(roll), lf, lr, l1, l2)
     assert np.allclose(dc.to_paper_order(ours), literal, rtol=EXACT, atol=EXACT)
     # ISO 8855 by exact rotation: roll about +x (y towards z), pitch about +y (z towards x).
-    angle = 1e-7  # small: the linear kinematics hold to O(angle^2) ~ 1e-14
+    # small: the linear kinematics hold to O(angle^2) ~ 1e-14; the difference quotient
+    # (R p - p) / angle loses ~1e-16 / angle = 1e-9 to cancellation: abs 1e-6 below
+    angle = 1e-7
     x, y = dc.corner_positions(lf, lr, l2, l1)
     for i in range(4):
         p = np.array([x[i], y[i], 0.0])

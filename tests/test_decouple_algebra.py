@@ -214,6 +214,7 @@ def test_eqs_29_to_44_are_the_mean_of_rigid_corner_and_quarter_car():
         result = dc.decoupled_accelerations(body, **acc, forces=forces, paper=True)
         s = paper_symbols(body, acc, forces)
         dz, dy = paper_eqs_37_to_44(s, as_printed=False)
+        # the same algebra rearranged: round-off of O(1e3) N over O(1e2) kg masses, 1e-10
         assert np.allclose(dc.to_paper_order(result.delta_vertical), dz, rtol=1e-10, atol=1e-10)
         assert np.allclose(dc.to_paper_order(result.delta_lateral), dy, rtol=1e-10, atol=1e-10)
         # Eqs. 29-36: z_i = z_ci +/- Delta z_ci, reassembled from the literal Deltas.
@@ -252,6 +253,7 @@ def test_half_car_at_index_one_decouples_exactly():
         + body.cg_to_rear_axle * (2 * rear) / body.pitch_inertia
     )
     solved = dc.corner_forces(body, heave, 0.0, pitch, warp_force=0.0)
+    # a well-conditioned solve and the lever rule: round-off, 1e-9 (SOLVE in test_decouple_forces)
     assert np.allclose(solved.vertical, forces, rtol=1e-9)
     result = dc.decoupled_accelerations(body, heave, 0.0, pitch, forces=solved)
     quarter = forces / result.corner_masses

@@ -63,6 +63,7 @@ def test_dynamic_index_one_forecast_equals_full_car(exact_case, method):
     errors = fc.channel_errors(fc.forecast(records, vehicle, method).channels, reference)
     for channel in ("heave_acc", "pitch_acc", "front_left_body_acc", "rear_right_body_acc"):
         assert errors[channel]["relative_rms_error"] < 0.01, (channel, errors[channel])
+    # no roll input: zero to round-off (rad/s^2)
     assert np.max(np.abs(fc.forecast(records, vehicle, method).channels["roll_acc"])) < 1e-9
 
 
@@ -212,6 +213,7 @@ def test_forces_method_is_newton_euler():
         for c in CORNERS
     }
     out = fc.forecast(rig.RigRecords(time=time, corners=corners), vehicle, "forces").channels
+    # Newton-Euler of a constant force is exact: round-off, 1e-9
     np.testing.assert_allclose(out["heave_acc"], 1000 / 1182.0, rtol=1e-9)
     np.testing.assert_allclose(out["pitch_acc"], -1.1 * 1000 / 2130.0, rtol=1e-9)
     np.testing.assert_allclose(out["roll_acc"], 0.8 * 1000 / 1020.0, rtol=1e-9)
@@ -356,6 +358,8 @@ def test_assembly_takes_the_tyre_from_the_rig_not_the_vehicle_file(paper_car_cas
     for corner, fit in result.details["identified_corners"].items():
         # Noise-free rig: the spline integrals leave ~1e-5 of the tyre force unexplained.
         assert fit["tire_stiffness"] == pytest.approx(250e3, rel=1e-3), corner
+        # c_t: the road rate from 200 Hz samples errs near the fit band's top (as in the next
+        # test): measured +1.3 to +4.3 %; abs 5 N s/m is 10 %
         assert fit["tire_damping"] == pytest.approx(50.0, abs=5.0), corner
         assert fit["tire_source"] == "rig"
     assert any("tyre stiffness" in w and "rear_right" in w for w in result.details["warnings"])

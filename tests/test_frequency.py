@@ -30,6 +30,7 @@ def test_frf_matches_python_control(wu2020):
     # were renamed between 0.10.0 and 0.10.2).
     reference = control.ss(ss.A, ss.B, ss.C, ss.D)(2j * np.pi * f, squeeze=False)
     expected = np.moveaxis(reference, -1, 0)  # (n_out, n_in, n_f) -> (n_f, ...)
+    # the same (j w I - A)^-1 B by another library: round-off of the complex solve
     assert np.allclose(h, expected, rtol=1e-10, atol=1e-12 * np.abs(expected).max())
     sub = frequency_response(ss, f, outputs=["seat_acc"], inputs=["rear_left_road_velocity"])
     i, j = ss.outputs.index("seat_acc"), ss.inputs.index("rear_left_road_velocity")
@@ -57,6 +58,7 @@ def test_quarter_car_road_frf_matches_closed_form(wu2020):
     z_u = tire / (-m_u * w**2 + suspension + tire - suspension**2 / sprung)
     z_s = suspension / sprung * z_u
     h = road_frequency_response(model, f)[:, :, 0]
+    # closed form against the assembled model: round-off of the complex solves, 1e-9
     channels = model.channels
     expected = {
         "heave_acc": -(w**2) * z_s,
@@ -78,6 +80,7 @@ def test_wheel_input_spectrum_structure():
     g = np.where(inside, gd0 * (n / 0.1) ** -2 / v, 0.0)  # ISO 8608: G(f) = G_d(f/v) / v
     gamma = road.isotropic_coherence(n, width)
     fl, fr, rl, rr = (CORNERS.index(c) for c in CORNERS)
+    # the same formulas evaluated: round-off, 1e-14
     assert np.allclose(s, np.conj(np.swapaxes(s, 1, 2)), rtol=1e-14, atol=0)  # Hermitian
     for i in range(4):
         assert np.allclose(s[:, i, i].real, g, rtol=1e-14, atol=0)
@@ -96,6 +99,7 @@ def test_road_channel_rms_is_the_band_variance(wu2020):
     # C_road = u, so its RMS is the integral of G_d over the band (ISO 8608, closed form).
     model = models.build(wu2020, "full8")
     rms = output_rms(model, "C", 20.0, channels=["front_left_road"])["front_left_road"]
+    # Simpson's rule on the default grid of a power law: measured 3e-12; 1e-9
     assert rms == pytest.approx(np.sqrt(road.band_variance("C")), rel=1e-9)
 
 
@@ -125,7 +129,7 @@ def test_independent_tracks_psd_is_a_sum_of_wheel_terms(wu2020):
             + abs(h[:, rear]) ** 2
             + 2 * np.real(h[:, front] * np.conj(h[:, rear]) * phase)
         )
-    assert np.allclose(psd, total, rtol=1e-12, atol=0)
+    assert np.allclose(psd, total, rtol=1e-12, atol=0)  # the same sums reordered: round-off
 
 
 @pytest.mark.parametrize(
@@ -234,7 +238,7 @@ def test_frf_of_a_matrix_tuple_with_a_scalar_d():
     h = frequency_response((a, b, c, 0.0), f)
     lag = 1 / (1 + 2j * np.pi * f)
     assert h.shape == (2, 3, 2)
-    assert np.allclose(h, lag[:, None, None] * c, rtol=1e-14, atol=0)
+    assert np.allclose(h, lag[:, None, None] * c, rtol=1e-14, atol=0)  # exact: round-off
     with pytest.raises(InputError, match="D"):
         frequency_response((a, b, c, np.zeros((2, 2))), f)
     with pytest.raises(InputError, match="need"):

@@ -67,6 +67,8 @@ def test_dynamic_load_coefficient_and_travel():
 def test_lift_off_fraction_of_a_sinusoid():
     # Dynamic load a sin(wt) on static load W < a: the total load is negative while
     # sin < -W / a, a share arccos(W / a) / pi of each period (1/3 for a = 2 W).
+    # 1000 samples: the count is an integer (333, 1/3000 off), and each of the six crossings
+    # may move by a sample: abs 2e-3.
     force = _sine(8000.0, 3.0, 1.0)
     assert metrics.lift_off_fraction(force, 4000.0) == pytest.approx(1.0 / 3.0, abs=2e-3)
     assert metrics.lift_off_fraction(force, 8000.0) == 0.0
@@ -333,6 +335,7 @@ def test_band_psd_table_is_psd_read_at_1_to_10_hz():
     np.testing.assert_array_equal(at, np.arange(1, 11))
     assert table.shape == (2, 10)
     for row in range(2):
+        # the same interpolation: round-off
         np.testing.assert_allclose(table[row], np.interp(at, frequency, values[row]), rtol=1e-12)
     # 300 samples at 1 kHz: 3.3 Hz bins, whose "1 Hz" value (read toward the emptied DC
     # bin) had been 7 times low; refused, as are bins coarser than the spacing asked for.
@@ -429,6 +432,7 @@ def test_ride_summary_warns_of_tyres_lifting_off():
     loads = {"front_left": 4000.0, "rear_left": 3000.0}
     with pytest.warns(RidecastWarning, match=r"samples \(front_left 33.\d %\): "):
         tire = metrics.ride_summary(lifting, FS, static_tire_loads=loads)["tire"]
+    # the sampling of the crossings, as in test_lift_off_fraction_of_a_sinusoid
     assert tire["front_left_tire_force"]["lift_off_fraction"] == pytest.approx(1 / 3, abs=2e-3)
     assert tire["rear_left_tire_force"]["lift_off_fraction"] == 0.0
     # Rare load peaks (here 1 % of the samples, the threshold) are reported, not warned of.
@@ -530,6 +534,8 @@ def test_an_offset_is_removed_without_a_start_up_transient():
     from scipy import signal
 
     rest = signal.sosfilt(metrics.weighting_filter("Wk", FS), sine)
+    # Whole periods: zero mean to round-off, so the two routes agree to round-off (1e-11 of a
+    # weighted 0.5 m/s^2 sine).
     mean = np.mean(sine)
     assert abs(mean) < 1e-12
     np.testing.assert_allclose(metrics.weight_signal(sine, FS), rest, atol=1e-11)

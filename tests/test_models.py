@@ -164,6 +164,8 @@ def test_full_car_matrices_match_energy_derivation(asymmetric_vehicle, name, sea
         vehicle = replace_corners(vehicle, tire_lateral_damping=2500.0)
     model = models.build(vehicle, name)
     mass, damping, stiffness = _reference_matrices(vehicle, model.dofs, seat, lateral)
+    # rtol: round-off; atol ~1e-11 of each matrix's largest entry (M 2e3 kg, C 1e4 N s/m, K
+    # 1e6 N/m), for the entries the polarisation's differences cancel to zero
     np.testing.assert_allclose(model.mass_matrix, mass, rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(model.damping_matrix, damping, rtol=1e-12, atol=1e-7)
     np.testing.assert_allclose(model.stiffness_matrix, stiffness, rtol=1e-12, atol=1e-5)
@@ -385,6 +387,7 @@ def test_full14_lateral_force_is_carried_to_the_ground_in_moment_balance(
     vertical = {c: -v.corners[c].tire_stiffness * q[f"{c}_wheel"] for c in CORNERS}
     lateral = {c: -v.corners[c].tire_lateral_stiffness * q[f"{c}_wheel_lateral"] for c in CORNERS}
     position = {c: v.corner_position(c) for c in CORNERS}
+    # one linear solve of 1e3 N through K: round-off, 1e-9 (N, N m)
     assert sum(vertical.values()) == pytest.approx(0.0, abs=1e-9)
     roll_moment = sum(vertical[c] * position[c][1] for c in CORNERS)
     assert roll_moment == pytest.approx(1000.0 * v.body.cg_height, rel=1e-9)
@@ -421,6 +424,7 @@ def test_state_space_outputs_are_consistent(wu2020):
         + model.input_damping_matrix @ road_rate
         + model.actuator_matrix @ force,
     )
+    # one solve each way (1e-10) and sums of products (1e-12): round-off
     np.testing.assert_allclose((ss.A @ x + ss.B @ u)[n:], qdd, rtol=1e-10)
     dof = {d: i for i, d in enumerate(model.dofs)}
     spec = wu2020.corners["rear_right"]
@@ -514,6 +518,7 @@ def test_response_is_linear_in_parameters_scaling():
     )
     scaled = v.replace(body=body, corners=corners, seat=seat)
     f2, z2 = _model_frequencies_and_ratios(models.full8(scaled))
+    # eigenvalues of the same A, the matrices scaled: round-off
     np.testing.assert_allclose(f2, f, rtol=1e-10)
     np.testing.assert_allclose(z2, z, rtol=1e-10)
 
@@ -523,6 +528,7 @@ def test_normal_modes_match_generalised_eigenproblem(wu2020):
     frequencies, shapes = normal_modes(model)
     w2 = (2 * np.pi * frequencies) ** 2
     residual = model.stiffness_matrix @ shapes - model.mass_matrix @ shapes * w2
+    # eigh's residual and M-orthonormality: round-off relative to |K| and to 1
     assert np.abs(residual).max() < 1e-8 * np.abs(model.stiffness_matrix).max()
     np.testing.assert_allclose(
         shapes.T @ model.mass_matrix @ shapes, np.eye(model.n_dofs), atol=1e-10

@@ -142,6 +142,7 @@ def test_units_in_g_and_mm(rig_dir):
     ).replace('unsprung_acc = "m/s^2"\ntravel = "m"', 'unsprung_acc = "m/s^2"\ntravel = "mm"', 1)
     (rig_dir / "rig.toml").write_text(text)
     back = rig.read_rig(rig_dir).corners["front_left"]
+    # the file's %.12g: 5e-12 relative
     np.testing.assert_allclose(back.sprung_acc, original.sprung_acc, rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(back.travel, original.travel, rtol=1e-10, atol=1e-15)
 
@@ -507,6 +508,7 @@ def test_other_models_run_the_per_corner_laws(vehicle):
     alone = rig.simulate_model(
         model, inputs.time, inputs.vertical, inputs.vertical_velocity, {"front_left": law}
     )
+    # one model alone and in the block: round-off
     np.testing.assert_allclose(full["heave_acc"], alone["heave_acc"], rtol=1e-12, atol=1e-12)
 
 

@@ -100,6 +100,7 @@ def test_variance_of_band_limited_profile():
     band = (0.05, 1.0)
     period = synthesis_period(1.0, band[0])  # 160 m; a profile of one period
     road = iso8608_profile("C", period * (1 - 2**-13), period / 2**13, seed=6, band=band)
+    # exact over a whole period, as above (the chirp z-transform's ~1e-10)
     assert np.var(road.left) == pytest.approx(band_variance("C", band=band), rel=1e-10)
 
 

@@ -106,6 +106,7 @@ def test_velocity_of_sine_road_converges():
 def test_left_wheels_on_left_track():
     road = cosine_bump(0.05, 0.5, position=5.0, length=20.0, dx=0.01, track="left")
     inputs = wheel_inputs(road, 2.0, 5.0, 2.5, 0.001)
+    # the crest lies on a sample, and the interpolant passes through it (measured exact)
     assert inputs.corner("front_left").max() == pytest.approx(0.05, abs=1e-6)
     assert inputs.corner("rear_left").max() == pytest.approx(0.05, abs=1e-6)
     assert np.all(inputs.corner("front_right") == 0.0)
@@ -180,7 +181,8 @@ def test_events():
     bump = cosine_bump(0.08, 2.0, position=3.0, length=10.0, dx=0.001)
     assert bump.left.max() == pytest.approx(0.08)
     assert bump.left[np.argmax(bump.left)] == bump.left[4000]  # peak at the bump's middle
-    # area under h/2 (1 - cos): h l / 2
+    # area under h/2 (1 - cos): h l / 2 (the trapezoid rule is exact on a whole raised
+    # cosine: round-off, measured 2e-16)
     assert integrate.trapezoid(bump.left, bump.distance) == pytest.approx(0.08, rel=1e-6)
     np.testing.assert_array_equal(bump.left, bump.right)
 

@@ -542,6 +542,7 @@ def test_default_start_is_at_rest_on_the_road(wu2020, name):
     raised = np.full((4, t.size), 0.02)
     response = simulate(model, WheelInputs(t, raised, np.zeros_like(raised)))
     moving = [c for c in response.channels if not c.endswith("_road")]
+    # the static solve's round-off (m, N) only
     assert np.abs(response.values[0, [response.channels.index(c) for c in moving]]).max() < 1e-9
     wheel = "front_left_wheel" if name != "half" else "front_wheel"
     states = simulate(model, WheelInputs(t, raised, np.zeros_like(raised)), include_states=True)

@@ -48,6 +48,7 @@ def test_json_metrics_match_the_library(capsys, wu2020):
     ).realization(0)
     response = simulate(model, road.wheel_inputs(profile, wu2020, 20.0, 4.0, 1e-3))
     heave = response["heave_acc"][0]
+    # the same computation, through JSON's exact float repr: round-off only
     assert document["metrics"]["heave_acc"]["rms"] == pytest.approx(
         np.sqrt(np.mean(heave**2)), rel=1e-12
     )
