@@ -5,11 +5,13 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
 
 import numpy as np
 import pytest
 
 from ridecast import case_study as cs
+from ridecast.errors import InputError
 from ridecast.models import corner_masses
 from ridecast.vehicle import CORNERS, load_vehicle
 
@@ -349,6 +351,27 @@ def test_noise_and_length_bounds():
     (problem,) = cs.check_config(cs.CaseStudyConfig(dt=1e-5))
     assert problem.startswith("duration / dt = 10 s / 1e-05 s = 1e+06 samples: at most 200000")
     assert "--duration" in problem and "--dt" in problem
+
+
+def test_a_time_step_whose_table_3_misses_10_hz_fails_before_the_run():
+    # At 1 m/s, dt = 0.049 s passed the checks (under 0.05 s), ran the whole study and then
+    # ended in "at_hz: frequencies must lie within 0..9.9552 Hz": 2 s segments of 41 samples
+    # reach only 20 / 41 / 0.049 s = 9.96 Hz. The check reads Table 3's own Welch grid.
+    from ridecast import metrics
+
+    (problem,) = cs.check_config(cs.CaseStudyConfig(speed=1.0, dt=0.049, duration=3.0))
+    assert problem.startswith("dt = 0.049: Table 3's Welch PSD")
+    assert "reaches only 9.955 Hz" in problem
+    for dt in np.linspace(0.04, 0.0499, 100):
+        config = cs.CaseStudyConfig(speed=1.0, dt=float(dt), duration=2.0)
+        samples = math.floor(config.duration / config.dt * (1.0 + 1e-9)) + 1
+        segment = cs.table3_segment(1.0 / config.dt, samples)
+        try:
+            metrics.band_psd_table(np.ones(samples), 1.0 / config.dt, nperseg=segment)
+            readable = True
+        except InputError:
+            readable = False
+        assert (cs.check_config(config) == []) == readable, dt
 
 
 def test_cli_out_is_a_folder_and_a_failed_run_leaves_none(tmp_path, monkeypatch):

@@ -36,6 +36,7 @@ The paper's "Difference (%)" is (after - before) / after (checked against its Ta
 
 from __future__ import annotations
 
+import math
 import sys
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
@@ -66,6 +67,13 @@ PAPER_TABLE_2 = {
 #: (40 roads: the same mean at 1 Hz; shorter segments bias it low, by 15 % at 1.28 s). In
 #: seconds, so the table does not move with the sample rate.
 TABLE3_SEGMENT = 2.0
+
+
+def table3_segment(fs: float, samples: int) -> int:
+    """Welch segment of Table 3 and of the report's PSD panels [samples]:
+    :data:`TABLE3_SEGMENT` at the sample rate ``fs`` [Hz], at most the record's ``samples``."""
+    return min(round(TABLE3_SEGMENT * fs), samples)
+
 
 #: Welch segment [s] of Table 4's PSDs at the body modes: 0.25 Hz bins for peaks 0.2 Hz
 #: apart (1.04-1.30 Hz). In seconds too (the default, a power of two of samples, had moved
@@ -187,7 +195,8 @@ def check_config(config: CaseStudyConfig) -> list[str]:
     """Every problem with the settings, found before any work (empty list: all good).
 
     speed > 0 [m/s], duration >= 2 s (the PSD at 1 Hz needs two periods), 0 < dt < 0.05 s
-    (Table 3 reads the PSD at 10 Hz: sample rate above 20 Hz) and fine enough for the speed
+    (Table 3 reads the PSD at 10 Hz: sample rate above 20 Hz, and Table 3's Welch grid, of
+    :func:`table3_segment`, reaching 10 Hz) and fine enough for the speed
     (:func:`ridecast.road.wheels.coarse_time_step`, as ``rig`` and ``simulate`` check: at 40
     m/s the road was aliased without a word), at most :data:`MAX_SAMPLES` samples,
     0 <= noise <= 1 (relative RMS: more noise than signal is no rig record; 1e6 had ended
@@ -209,6 +218,18 @@ def check_config(config: CaseStudyConfig) -> list[str]:
             f"dt = {config.dt!r}: must be a finite number in (0, 0.05) s (Table 3 reads the "
             "PSD at 10 Hz: sample rate above 20 Hz)"
         )
+    if not problems:
+        # Table 3's own Welch grid: an odd segment stops short of fs / 2 (41 samples of
+        # 0.049 s reach 9.96 Hz, and the table failed after the whole run).
+        samples = math.floor(config.duration / config.dt * (1.0 + 1e-9)) + 1
+        segment = table3_segment(1.0 / config.dt, samples)
+        top = (segment // 2) / (segment * config.dt)
+        if top < 10.0:
+            problems.append(
+                f"dt = {config.dt!r}: Table 3's Welch PSD ({segment} samples, "
+                f"{TABLE3_SEGMENT:g} s segments) reaches only {top:.4g} Hz, not 10 Hz; give a "
+                "smaller dt (--dt), e.g. 0.04 s"
+            )
     if not problems:  # the check of ridecast rig and simulate, at the case study's dt
         from ridecast.road.wheels import coarse_time_step, largest_time_step
 
@@ -429,10 +450,10 @@ def _tables(vehicle: Any, full: dict, quarter_cars: dict, fs: float) -> dict[str
     # Table 3: driver (seat) PSD at 1..10 Hz, Welch segments of TABLE3_SEGMENT seconds.
     if vehicle.seat is not None:
         table3 = {}
-        segment = round(TABLE3_SEGMENT * fs)
         for configuration in CONFIGURATIONS:
             seat = full[configuration]["seat_acc"]
-            frequency, values = metrics.band_psd_table(seat, fs, nperseg=min(segment, seat.size))
+            segment = table3_segment(fs, seat.size)
+            frequency, values = metrics.band_psd_table(seat, fs, nperseg=segment)
             table3[configuration] = dict(zip(frequency.tolist(), values.tolist(), strict=True))
         table3["paper"] = dict(zip([float(f) for f in range(1, 11)], PAPER_TABLE_3, strict=True))
         tables["table3"] = table3

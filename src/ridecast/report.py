@@ -112,14 +112,14 @@ def _time_and_psd(
     source: str = "full",
 ):
     from ridecast import metrics
-    from ridecast.case_study import TABLE3_SEGMENT
+    from ridecast.case_study import table3_segment
 
     plt = _pyplot()
     time = study.inputs.time
     fs = 1.0 / study.config.dt
     # Table 3's Welch segment, so that the panels and the table read the same estimate
     # (the 1024-sample default had differed from it by -48 to +39 % at 2-5 Hz).
-    segment = min(round(TABLE3_SEGMENT * fs), time.size)
+    segment = table3_segment(fs, time.size)
     fig, axes = plt.subplots(len(channels), 2, figsize=(11, 3.0 * len(channels)))
     axes = np.atleast_2d(axes)
     for row, (channel, label, unit) in enumerate(channels):
