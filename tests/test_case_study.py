@@ -124,8 +124,14 @@ def test_report_header_and_findings(study):
 
     config = format_config(study)
     assert "{" not in config and "rig noise 0 (relative RMS, seed 0)" in config
-    # The law as run, not only as typed ("skyhook:" runs c_sky = 2500 without limits).
-    assert "Skyhook(c_sky=3000.0, actuator=Actuator(f_max=2000.0, f_min=200.0" in config
+    # The law as run, not only as typed ("skyhook:" runs c_sky = 2500 without limits), in
+    # an engineer's words (it had been the repr, "Skyhook(c_sky=3000.0, actuator=...)").
+    assert (
+        "that is skyhook: F = -c_sky v_b (v_b the body's velocity above the wheel), c_sky = "
+        "3000 N s/m; actuator |F| <= 2000 N, dead band 200 N (smaller commands give 0) "
+        "(assumed: the paper gives no control law)" in config
+    )
+    assert "Skyhook(" not in config and "Actuator(" not in config
     report = html_report(study, {})
     assert "doi:10.18494/SAM.2020.2682" in report and "<html lang='en'>" in report
     # The paper's two tables of one quantity disagree, and the report says so.
@@ -332,6 +338,7 @@ def test_a_law_that_never_acts_is_said():
     # errors were the passive ones, without a word.
     slow = cs.run_case_study(dataclasses.replace(SHORT, speed=0.5))
     assert any("never acted on this road" in item for item in slow.errata)
+    assert not any("Skyhook(" in item for item in slow.errata)  # the law in words, no repr
     assert not any("never acted" in item for item in cs.run_case_study(SHORT).errata)
     # At 1.5 m/s the full car's actuators never act but the front rig corners' do: the
     # tables are not the passive ones, and the finding must not say so.

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -19,6 +21,7 @@ from ridecast.control import (
     parse_controller,
     plant,
 )
+from ridecast.control.laws import PARAMETER_UNITS
 from ridecast.control.simulation import prepare_model
 from ridecast.errors import InputError
 from ridecast.models import build
@@ -253,3 +256,36 @@ def test_lqr_gain_needs_an_lqr_law_and_a_plant(wu2020):
         InputError, match=r"plant: a LinearModel: must be a ridecast\.control\.Plant"
     ):
         lqr_gain(build(wu2020, "quarter"), LQR())
+
+
+def test_describe_says_the_law_for_an_engineer():
+    # The case-study report had shown the law as its repr, "Skyhook(c_sky=3000.0,
+    # actuator=Actuator(f_max=2000.0, f_min=200.0, time_constant=None))".
+    law = parse_controller("skyhook:c_sky=3000,f_max=2000,f_min=200")
+    assert law.describe() == (
+        "skyhook: F = -c_sky v_b (v_b the body's velocity above the wheel), c_sky = 3000 N s/m; "
+        "actuator |F| <= 2000 N, dead band 200 N (smaller commands give 0)"
+    )
+    assert (
+        Skyhook()
+        .describe()
+        .endswith("c_sky = 2500 N s/m; ideal actuator (no force limit, dead band or lag)")
+    )
+    damper = OnOffSkyhook(actuator=Actuator(f_max=3000.0, time_constant=0.01))
+    assert damper.describe().endswith(
+        "c_min = 300 N s/m, c_max = 4000 N s/m; actuator blow-off valve at 3000 N, "
+        "first-order lag tau = 0.01 s"
+    )
+    assert "reference = inertial" in LQR(reference="inertial").describe()
+    for cls in (Passive, Skyhook, Groundhook, Hybrid, OnOffSkyhook, ContinuousSkyhook, LQR):
+        law = cls()
+        text = law.describe()
+        assert text.startswith(f"{cls.spec_name}: {cls.formula}")
+        assert f"{cls.__name__}(" not in text and "None" not in text  # no repr
+        for item in dataclasses.fields(law):  # every parameter, with its unit
+            value = getattr(law, item.name)
+            if item.name == "actuator" or isinstance(value, str):
+                continue
+            unit = PARAMETER_UNITS.get(item.name)
+            assert unit or item.name == "alpha", (cls, item.name)  # alpha is a share [-]
+            assert f"{item.name} = {value:g}{' ' + unit if unit else ''}" in text, (cls, item)

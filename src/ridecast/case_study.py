@@ -345,7 +345,7 @@ def run_case_study(
     errata = _errata(vehicle, report, forecasts, tables["table4"]["frequency_hz"])
     if not _law_acted(full["active"], quarter_cars):
         errata.append(  # e.g. at 0.5 m/s the skyhook force stays inside its 200 N dead band
-            f"The active law ({law!r}) never acted on this road: its actuator force is 0 "
+            f"The active law ({law.describe()}) never acted on this road: its actuator force is 0 "
             "throughout, on the full car and on every rig corner (inside its dead band?), so "
             "the active car is the passive one and its tables and forecast errors are the "
             "passive ones."

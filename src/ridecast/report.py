@@ -527,8 +527,8 @@ def format_config(study: Any) -> str:
         f"ISO 8608 class {c.road_class} vertical and class "
         f"{c.lateral_class} lateral roughness, road seed {c.seed}; {c.speed:g} m/s for "
         f"{c.duration:g} s at {1 / c.dt:g} Hz; active corners: {c.controller}, that is "
-        f"{control.parse_controller(c.controller)!r} (assumed: the paper gives no control "
-        f"law); rig noise {c.noise:g} (relative RMS, seed {c.noise_seed})."
+        f"{control.parse_controller(c.controller).describe()} (assumed: the paper gives no "
+        f"control law); rig noise {c.noise:g} (relative RMS, seed {c.noise_seed})."
     )
 
 

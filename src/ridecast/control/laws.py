@@ -123,6 +123,22 @@ class Actuator:
         """True when there is no saturation, no dead band and no lag."""
         return self.f_max is None and not self.f_min and self.time_constant is None
 
+    def describe(self, damper: bool = False) -> str:
+        """The limits in words, e.g. ``actuator |F| <= 2000 N, dead band 200 N (smaller
+        commands give 0)``; ``damper``: a semi-active damper's, whose f_max is a blow-off
+        valve."""
+        if self.is_ideal:
+            return "ideal actuator (no force limit, dead band or lag)"
+        parts = []
+        if self.f_max is not None:
+            limit = "blow-off valve at" if damper else "|F| <="
+            parts.append(f"{limit} {self.f_max:g} N")
+        if self.f_min:
+            parts.append(f"dead band {self.f_min:g} N (smaller commands give 0)")
+        if self.time_constant is not None:
+            parts.append(f"first-order lag tau = {self.time_constant:g} s")
+        return "actuator " + ", ".join(parts)
+
 
 def limit_force(
     force: NDArray[np.float64],
@@ -152,6 +168,8 @@ class Law:
     local: ClassVar[bool] = True
     #: Linear in the state (with an ideal actuator: simulated through the exact linear route).
     linear: ClassVar[bool] = True
+    #: The law in the module docstring's symbols, for :meth:`describe`.
+    formula: ClassVar[str] = ""
 
     actuator: Actuator
 
@@ -171,6 +189,21 @@ class Law:
     def with_actuator(self, **limits) -> Law:
         """A copy with some actuator limits changed (``f_max``, ``f_min``, ``time_constant``)."""
         return dataclasses.replace(self, actuator=dataclasses.replace(self.actuator, **limits))
+
+    def describe(self) -> str:
+        """The law for an engineer (the repr is for Python): name, formula, parameters with
+        their units, actuator limits, e.g. ``skyhook: F = -c_sky v_b (v_b the body's velocity
+        above the wheel), c_sky = 3000 N s/m; actuator |F| <= 2000 N, dead band 200 N (smaller
+        commands give 0)``."""
+        values = []
+        for item in dataclasses.fields(self):
+            if item.name != "actuator":
+                value = getattr(self, item.name)
+                unit = PARAMETER_UNITS.get(item.name, "")
+                text = f"{value:g}" if isinstance(value, Real) else str(value)
+                values.append(f"{item.name} = {text}{' ' + unit if unit else ''}")
+        law = ", ".join([f"{self.spec_name}: {self.formula}", *values])
+        return f"{law}; {self.actuator.describe(damper=self.kind == 'semi_active')}"
 
 
 class LocalActiveLaw(Law):
@@ -194,6 +227,7 @@ class Passive(LocalActiveLaw):
 
     actuator: Actuator = field(default_factory=Actuator)
     spec_name: ClassVar[str] = "passive"
+    formula: ClassVar[str] = "F = 0 (no control force)"
 
     def __post_init__(self) -> None:
         self._check_actuator()
@@ -215,6 +249,7 @@ class Skyhook(LocalActiveLaw):
     c_sky: float = 2500.0
     actuator: Actuator = field(default_factory=Actuator)
     spec_name: ClassVar[str] = "skyhook"
+    formula: ClassVar[str] = "F = -c_sky v_b (v_b the body's velocity above the wheel)"
 
     def __post_init__(self) -> None:
         self._check_actuator()
@@ -240,6 +275,7 @@ class Groundhook(LocalActiveLaw):
     c_ground: float = 1500.0
     actuator: Actuator = field(default_factory=Actuator)
     spec_name: ClassVar[str] = "groundhook"
+    formula: ClassVar[str] = "F = c_ground v_w (v_w the wheel's velocity)"
 
     def __post_init__(self) -> None:
         self._check_actuator()
@@ -270,6 +306,10 @@ class Hybrid(LocalActiveLaw):
     alpha: float = 0.5
     actuator: Actuator = field(default_factory=Actuator)
     spec_name: ClassVar[str] = "hybrid"
+    formula: ClassVar[str] = (
+        "F = -alpha c_sky v_b + (1 - alpha) c_ground v_w (v_b, v_w the velocities of the body"
+        " above the wheel and of the wheel)"
+    )
 
     def __post_init__(self) -> None:
         self._check_actuator()
@@ -328,6 +368,10 @@ class OnOffSkyhook(SemiActiveLaw):
     c_max: float = 4000.0
     actuator: Actuator = field(default_factory=Actuator)
     spec_name: ClassVar[str] = "semi_skyhook"
+    formula: ClassVar[str] = (
+        "damper F = -c v_r, c = c_max where v_b v_r > 0, else c_min (v_b the body's velocity "
+        "above the wheel, v_r the travel rate; replaces the passive damper)"
+    )
 
     def __post_init__(self) -> None:
         self._check_actuator()
@@ -358,6 +402,11 @@ class ContinuousSkyhook(SemiActiveLaw):
     c_max: float = 4000.0
     actuator: Actuator = field(default_factory=Actuator)
     spec_name: ClassVar[str] = "continuous_skyhook"
+    formula: ClassVar[str] = (
+        "damper F = -c v_r, c = clip(c_sky v_b / v_r, c_min, c_max) where v_b v_r > 0, else "
+        "c_min (v_b the body's velocity above the wheel, v_r the travel rate; replaces the "
+        "passive damper)"
+    )
 
     def __post_init__(self) -> None:
         self._check_actuator()
@@ -410,6 +459,11 @@ class LQR(Law):
     reference: str = "road"
     actuator: Actuator = field(default_factory=Actuator)
     spec_name: ClassVar[str] = "lqr"
+    formula: ClassVar[str] = (
+        "full-state feedback of the whole car minimising the integral of comfort_weight a_b^2"
+        " + travel_weight s^2 + tire_weight d_t^2 + force_weight F^2 over the corners (body "
+        "acceleration above the wheel, travel, tyre deflection, force)"
+    )
     local: ClassVar[bool] = False
 
     def __post_init__(self) -> None:
@@ -420,6 +474,18 @@ class LQR(Law):
         if self.reference not in ("road", "inertial"):
             raise InputError(f"lqr: reference = {self.reference!r}: must be 'road' or 'inertial'")
 
+
+#: Units of the laws' parameters, as :meth:`Law.describe` writes them (the laws' docstrings).
+PARAMETER_UNITS = {
+    "c_sky": "N s/m",
+    "c_ground": "N s/m",
+    "c_min": "N s/m",
+    "c_max": "N s/m",
+    "comfort_weight": "s^4/m^2",
+    "travel_weight": "1/m^2",
+    "tire_weight": "1/m^2",
+    "force_weight": "1/N^2",
+}
 
 #: Controller classes by spec name (``parse_controller``).
 LAWS: dict[str, type[Law]] = {
