@@ -333,6 +333,28 @@ def test_figures_read_the_psd_as_table_3_does(study, tmp_path, monkeypatch):
     assert segments and set(segments) == {round(cs.TABLE3_SEGMENT / study.config.dt)}
 
 
+def test_psd_panels_cite_table_3_only_when_there_is_one(study, tmp_path, monkeypatch):
+    # A car without a seat has no Table 3, yet its PSD panels said "2 s segments as Table 3".
+    from ridecast import report
+
+    labels = []
+
+    def keep_label(fig, path):
+        labels.append(fig.axes[-1].get_xlabel())
+        report._pyplot().close(fig)
+
+    monkeypatch.setattr(report, "_save", keep_label)
+    report.figure_pitch_roll(study, tmp_path / "f.png")
+    seatless = dataclasses.replace(
+        study, tables={k: v for k, v in study.tables.items() if k != "table3"}
+    )
+    report.figure_pitch_roll(seatless, tmp_path / "g.png")
+    assert labels == [
+        "frequency [Hz] (Welch, 2 s segments as Table 3; shaded: 1-10 Hz)",
+        "frequency [Hz] (Welch, 2 s segments; shaded: 1-10 Hz)",
+    ]
+
+
 def test_a_law_that_never_acts_is_said():
     # At 0.5 m/s the skyhook force stays inside its 200 N dead band: the "active" tables and
     # errors were the passive ones, without a word.

@@ -134,8 +134,9 @@ def _time_and_psd(
         axes[row, 1].set_ylabel(f"PSD [({unit})²/Hz]")
         axes[row, 1].axvspan(1, 10, color="0.9", zorder=0)
     axes[-1, 0].set_xlabel("time [s]")
+    same = " as Table 3" if "table3" in study.tables else ""  # a car without a seat has none
     axes[-1, 1].set_xlabel(
-        f"frequency [Hz] (Welch, {segment / fs:g} s segments as Table 3; shaded: 1-10 Hz)"
+        f"frequency [Hz] (Welch, {segment / fs:g} s segments{same}; shaded: 1-10 Hz)"
     )
     axes[0, 0].legend(fontsize=8)
     fig.suptitle(title, fontsize=11)
