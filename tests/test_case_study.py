@@ -148,6 +148,11 @@ def test_report_header_and_findings(study):
     # The paper's Tables 1 and 2 disagree: in the errata too, so in the JSON.
     assert any("No. 1: max 12.54 against 14.44" in item for item in study.to_dict()["errata"])
     assert any("roll-centre heights (0.1 / 0.12 m)" in item for item in study.errata)
+    # Said of any car: the heights and the yaw inertia are the vehicle file's ("assumed for
+    # this car" and "the paper's small yaw inertia" were wrong for a user's measured car).
+    assert any("0.12 m) of the vehicle file, as the paper gives none" in e for e in study.errata)
+    assert "with this car's yaw inertia (615 kg m²)" in report
+    assert not any("assumed for this car" in item for item in study.errata)
     # l_1 = l_2: the paper's corrected pitch is the naive split's, and the report says so.
     assert any("naive split's pitch, identically" in item for item in study.errata)
     paper = study.errors["passive"]["paper"]["pitch_acc"]["relative_rms_error"]

@@ -620,8 +620,8 @@ def _errata(
         "Eqs. 11-14 move a corner sideways by l_1 phi or l_2 phi under roll, and Eq. 4 lacks the "
         "lateral forces' roll moment: a roll moves a point by its height, so the 14-DOF car "
         f"uses the CG height ({vehicle.body.cg_height:g} m) and roll-centre heights "
-        f"({' / '.join(f'{h:g}' for h in heights)} m), assumed for this car (README "
-        "erratum 4).",
+        f"({' / '.join(f'{h:g}' for h in heights)} m) of the vehicle file, as the paper gives "
+        "none (README erratum 4).",
         f"Eq. 22's F^hh = F - m z''/2 makes the decoupled roll inertia I_x - m l_1 l_2 / 2 = "
         f"{inertia[0]:.6g} kg m^2; the textbook decoupling condition (dynamic index 1) takes "
         f"I_x - m l_1 l_2 = {inertia[1]:.6g} kg m^2; both are reported (README erratum 6).",
