@@ -360,6 +360,13 @@ def test_psd_panels_cite_table_3_only_when_there_is_one(study, tmp_path, monkeyp
     ]
 
 
+def test_the_case_study_runs_every_forecast_method():
+    # It had its own copy of the methods' names, which a new method would not have reached.
+    from ridecast import names
+
+    assert cs.FORECAST_METHODS is names.FORECAST_METHODS
+
+
 def test_a_law_that_never_acts_is_said():
     # At 0.5 m/s the skyhook force stays inside its 200 N dead band: the "active" tables and
     # errors were the passive ones, without a word.

@@ -47,6 +47,7 @@ import numpy as np
 
 from ridecast.errors import InputError
 from ridecast.files import prepare_directory
+from ridecast.names import FORECAST_METHODS
 from ridecast.vehicle import PAPER_CORNER_INDEX
 
 #: The paper's Table 1 (m/s^2): quarter suspensions No. 1 and 2, Ref. 2 vs the paper.
@@ -91,7 +92,6 @@ PAPER_TABLE_4 = {
 }
 
 CONFIGURATIONS = ("passive", "active")
-FORECAST_METHODS = ("paper", "paper-pre", "naive", "forces", "assembly")
 #: Channels whose forecast errors are tabulated.
 ERROR_CHANNELS = (
     "heave_acc",
