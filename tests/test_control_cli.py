@@ -60,6 +60,10 @@ def test_compare_json_side_by_side(capsys):
     # --f-max reached the laws that did not set one (not passive: it has no force).
     assert "f_max=2000.0" in by_spec["skyhook:c_sky=2500"]["controller"]
     assert "f_max=None" in by_spec["passive"]["controller"]
+    assert by_spec["skyhook:c_sky=2500"]["description"].endswith("actuator |F| <= 2000 N")
+    assert by_spec["semi_skyhook:c_min=300,c_max=4000"]["description"].endswith(
+        "c_min = 300 N s/m, c_max = 4000 N s/m; damper blow-off at 2000 N"
+    )
     semi = by_spec["semi_skyhook:c_min=300,c_max=4000"]["metrics"]
     assert semi["energy_supplied"] == 0.0 and semi["energy_absorbed"] > 0.0
 
@@ -149,6 +153,9 @@ def test_simulate_controller_json_reports_actuators(capsys, wu2020):
     assert "front_left_actuator_force" in document["metrics"]
     # The same road through the library: the CLI only orchestrates.
     law = Skyhook(c_sky=2500.0).with_actuator(f_max=300.0)
+    assert document["controller"]["law"] == repr(law)  # exact, for Python
+    assert document["controller"]["description"] == law.describe()  # for an engineer
+    assert "c_sky = 2500 N s/m; actuator |F| <= 300 N" in law.describe()
     profile = iso8608_profiles(
         "C", 20 + wu2020.wheelbase + 0.02, 0.02, track_width=wu2020.track_width, seed=2
     ).realization(0)
@@ -169,7 +176,9 @@ def test_simulate_controller_table(capsys):
 
     assert main([*SIMULATE, "--duration", "0.5", "--controller", "semi_skyhook"]) == 0
     out = capsys.readouterr().out
-    assert "controller semi_skyhook (stepper route): OnOffSkyhook(" in out
+    # The law in words (Law.describe), not its repr: the semi-active damper and its range.
+    assert "controller semi_skyhook (stepper route): semi_skyhook: damper F = -c v_r" in out
+    assert "c_max = 4000 N s/m" in out and "OnOffSkyhook(" not in out
     assert "force rms" in out and "absorbed" in out
 
 

@@ -273,7 +273,7 @@ def test_describe_says_the_law_for_an_engineer():
     )
     damper = OnOffSkyhook(actuator=Actuator(f_max=3000.0, time_constant=0.01))
     assert damper.describe().endswith(
-        "c_min = 300 N s/m, c_max = 4000 N s/m; actuator blow-off valve at 3000 N, "
+        "c_min = 300 N s/m, c_max = 4000 N s/m; damper blow-off at 3000 N, "
         "first-order lag tau = 0.01 s"
     )
     assert "reference = inertial" in LQR(reference="inertial").describe()

@@ -260,6 +260,7 @@ def run(args: argparse.Namespace) -> int:
                 {
                     "spec": spec,
                     "controller": repr(controllers[spec]),
+                    "description": controllers[spec].describe(),
                     "kind": law_kind(controllers[spec]),
                     "metrics": metrics,
                 }

@@ -192,16 +192,18 @@ def summary(response: Any, model: Any, args: argparse.Namespace) -> dict[str, An
     return document
 
 
-def controller_document(spec: str, response: Any) -> dict[str, Any]:
-    """The ``--json`` entries of a controlled run: the law, the route taken and, per actuator
-    corner, force RMS / peak [N], mean power [W] and energies [J]
+def controller_document(spec: str, controller: Any, response: Any) -> dict[str, Any]:
+    """The ``--json`` entries of a controlled run: the law (its repr and in words), the route
+    taken and, per actuator corner, force RMS / peak [N], mean power [W] and energies [J]
     (:func:`ridecast.control.actuator_report`)."""
     from ridecast.control import actuator_report
+    from ridecast.control.simulation import controller_description
 
     return {
         "controller": {
             "spec": spec,
             "law": response.attrs.get("controller"),
+            "description": controller_description(controller),
             "method": response.attrs.get("method"),
             "substeps": response.attrs.get("substeps"),
         },
@@ -218,7 +220,7 @@ def _print_actuators(document: dict[str, Any]) -> None:
         return float(sum(x) / len(x)) if isinstance(x, list) else float(x)
 
     law = document["controller"]
-    print(f"controller {law['spec']} ({law['method']} route): {law['law']}")
+    print(f"controller {law['spec']} ({law['method']} route): {law['description']}")
     print(
         f"{'actuator':<32} {'force rms':>12} {'force peak':>12} {'supplied':>12} {'absorbed':>12}"
     )
@@ -323,7 +325,7 @@ def run(args: argparse.Namespace, controller: Any = None) -> int:
     if args.out is not None:
         document["run"]["out"] = args.out
     if controller is not None:
-        document.update(controller_document(spec or repr(controller), response))
+        document.update(controller_document(spec or repr(controller), controller, response))
     if args.json:
         print(json.dumps(document, indent=2))
     else:

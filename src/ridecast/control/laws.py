@@ -126,18 +126,19 @@ class Actuator:
     def describe(self, damper: bool = False) -> str:
         """The limits in words, e.g. ``actuator |F| <= 2000 N, dead band 200 N (smaller
         commands give 0)``; ``damper``: a semi-active damper's, whose f_max is a blow-off
-        valve."""
+        valve (``damper blow-off at 2000 N``)."""
+        noun = "damper" if damper else "actuator"
         if self.is_ideal:
-            return "ideal actuator (no force limit, dead band or lag)"
+            return f"ideal {noun} (no force limit, dead band or lag)"
         parts = []
         if self.f_max is not None:
-            limit = "blow-off valve at" if damper else "|F| <="
+            limit = "blow-off at" if damper else "|F| <="
             parts.append(f"{limit} {self.f_max:g} N")
         if self.f_min:
             parts.append(f"dead band {self.f_min:g} N (smaller commands give 0)")
         if self.time_constant is not None:
             parts.append(f"first-order lag tau = {self.time_constant:g} s")
-        return "actuator " + ", ".join(parts)
+        return f"{noun} " + ", ".join(parts)
 
 
 def limit_force(

@@ -493,6 +493,13 @@ def controller_label(controller: Controller) -> str:
     return ", ".join(f"{corner}={law!r}" for corner, law in controller.items())
 
 
+def controller_description(controller: Controller) -> str:
+    """The controller for an engineer (:meth:`Law.describe`; a mapping as corner: law)."""
+    if isinstance(controller, Law):
+        return controller.describe()
+    return "; ".join(f"{corner}: {law.describe()}" for corner, law in controller.items())
+
+
 def to_response(run: ControlledRun, wheel_inputs: Any):
     """The :class:`ridecast.simulate.Response` of a :class:`ControlledRun`."""
     from ridecast import __version__
