@@ -653,3 +653,42 @@ def test_a_whole_float_substeps_is_taken(wu2020):
     inputs = _sine_inputs()
     run = run_controlled("quarter", wu2020, inputs, OnOffSkyhook(), substeps=2.0)
     assert run.substeps == 2 and isinstance(run.substeps, int)
+
+
+def test_an_ideal_on_off_damper_slides_and_a_valve_lag_makes_it_well_posed(wu2020):
+    # ideal_on_off's claim, on a quarter car (class C, 20 m/s, 5 s, dt = 5 ms): without a
+    # valve lag the on/off law slides on v_b = 0, its switching instants move with the RK4
+    # step and heave_acc's waveform with them (measured 16 % from 20 to 40 steps per sample),
+    # while its RMS moves by 1 %; a 5 ms lag makes it well-posed (0.6 %). Bounds: half and
+    # about three times the measured values, either side of the 2 % between them.
+    from ridecast.control import ideal_on_off, parse_controller
+
+    model = build(wu2020, "quarter")
+    profile = iso8608_profiles(
+        "C", 20 * 5 + wu2020.wheelbase + 0.1, 0.1, track_width=wu2020.track_width, seed=1
+    ).realization(0)
+    inputs = wheel_inputs(profile, wu2020, 20.0, 5.0, 0.005)
+
+    def step_dependence(law):
+        coarse = run_controlled(model, None, inputs, law)
+        fine = run_controlled(model, None, inputs, law, substeps=2 * coarse.substeps)
+        a, b = coarse.values[0, 0], fine.values[0, 0]  # heave_acc
+        rms = np.sqrt(np.mean(b**2))
+        return np.sqrt(np.mean((a - b) ** 2)) / rms, abs(np.sqrt(np.mean(a**2)) / rms - 1)
+
+    ideal = parse_controller("semi_skyhook")
+    lagged = parse_controller("semi_skyhook:time_constant=0.005")
+    waveform, rms = step_dependence(ideal)
+    assert waveform > 0.08 and rms < 0.03
+    assert step_dependence(lagged)[0] < 0.02
+    # The predicate: the ideal on/off damper once, not the lagged one, nor one whose two
+    # settings are equal (a passive damper), nor an active law.
+    same = OnOffSkyhook(c_min=1000.0, c_max=1000.0)
+    controller = {
+        "front_left": ideal,
+        "front_right": ideal,
+        "rear_left": lagged,
+        "rear_right": same,
+    }
+    assert ideal_on_off(controller) == [ideal]
+    assert ideal_on_off(lagged) == [] and ideal_on_off(Skyhook()) == [] and ideal_on_off(None) == []

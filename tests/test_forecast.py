@@ -849,3 +849,31 @@ def test_a_changed_vehicle_says_so_in_its_source():
     # The digest follows the parameters only.
     assert vehicle.replace(name="copy", description="x").digest == vehicle.digest
     assert vehicle.replace(corners=corners).digest != vehicle.digest
+
+
+def test_an_ideal_on_off_law_is_said_to_floor_the_errors():
+    # An on/off damper without a valve lag slides: its waveforms depend on the integration
+    # step (control.ideal_on_off), and every method's waveform error has that floor (the case
+    # study's semi_skyhook run: 68 % for every method, 13 % with the loop closed on the law,
+    # 0.8 % with a 5 ms valve lag). The reference says so; with a lag it does not.
+    import warnings
+
+    from ridecast import case_study
+    from ridecast.control import parse_controller
+    from ridecast.errors import RidecastWarning
+
+    vehicle = load_vehicle("wu2020")
+    inputs = road_wheel_inputs(vehicle, 20.0, 1.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)
+    ideal = parse_controller("semi_skyhook")
+    records = rig.virtual_rig_from_inputs(vehicle, inputs, controller=ideal)
+    with pytest.warns(RidecastWarning, match="semi_skyhook switches its damper without a valve"):
+        fc.direct_simulation(records, vehicle, controller=ideal)
+    lagged = parse_controller("semi_skyhook:time_constant=0.005")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fc.direct_simulation(records, vehicle, controller=lagged)
+    # The case study's finding, for the same law only.
+    assert "slides on v_b = 0" in case_study._sliding_finding(ideal)
+    assert "semi_skyhook: damper F = -c v_r" in case_study._sliding_finding(ideal)
+    assert case_study._sliding_finding(lagged) is None
+    assert case_study._sliding_finding(parse_controller("skyhook")) is None

@@ -109,6 +109,7 @@ Seat: for ``paper``, ``paper-pre`` and ``naive`` the seat acceleration is the bo
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -116,7 +117,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ridecast.errors import InputError
+from ridecast.errors import InputError, RidecastWarning, user_stacklevel
 from ridecast.names import FORECAST_METHODS
 from ridecast.rig import RigRecords
 from ridecast.road import spline_rate
@@ -1038,6 +1039,19 @@ def direct_simulation(
     model = full_car(vehicle, seat=vehicle.seat is not None)
     road = records.road()
     laws = rig_laws(records, controller)
+    from ridecast.control import ideal_on_off
+
+    sliding = ideal_on_off(laws)
+    if sliding:
+        warnings.warn(
+            f"controller: {sliding[0].spec_name} switches its damper without a valve lag and "
+            "slides on v_b = 0; the reference's body-acceleration waveforms then move by about "
+            "13 % with the integration step (its switching instants do), which floors every "
+            "method's waveform error; RMS values stay within 1-2 %. Give the law a valve lag, "
+            "e.g. time_constant=0.005 (0.8 %) (ridecast.control.ideal_on_off)",
+            RidecastWarning,
+            stacklevel=user_stacklevel(),
+        )
     return simulate_model(
         model, records.time, road, road_velocity(records.time, road), controller=laws
     )

@@ -33,6 +33,7 @@ from ridecast.control.laws import (
     Passive,
     Skyhook,
     active_laws,
+    ideal_on_off,
     limit_force,
     parse_controller,
 )
@@ -81,6 +82,7 @@ __all__ = [
     "compare_controllers",
     "comparison_metrics",
     "feedback",
+    "ideal_on_off",
     "limit_force",
     "lqr_cost",
     "lqr_gain",

@@ -505,6 +505,33 @@ def active_laws(controller: Any) -> Any:
     return None if isinstance(controller, Passive) else controller
 
 
+def ideal_on_off(controller: Any) -> list[Law]:
+    """The on/off dampers in ``controller`` (a law, {corner: law} or None) that switch
+    without a valve lag (:class:`OnOffSkyhook`, c_min < c_max, no ``time_constant``), each
+    once.
+
+    Such a law slides on v_b = 0: its switching instants move with the integration step and
+    with any change of the car, and with them the waveforms of the body accelerations and of
+    the damper force, while their RMS values stay within 1-2 %. Measured on the case study's
+    road (wu2020 full8, class C, 20 m/s, dt = 5 ms): heave_acc's waveform changes by 13 %
+    (relative RMS) from 20 to 40 RK4 steps per sample, and by 12 % when one tyre's stiffness
+    changes by 1e-5; its RMS by 1.3 % from 20 to 160 steps. A valve lag makes the law
+    well-posed: 0.8 % with time_constant = 5 ms, 0.2 % with 20 ms (a CDC valve's response:
+    5-20 ms). See also :data:`ridecast.control.stepper.SWITCHING_STEP`.
+    """
+    laws = controller.values() if isinstance(controller, dict) else [controller]
+    found: list[Law] = []
+    for law in laws:
+        if (
+            isinstance(law, OnOffSkyhook)
+            and law.c_min < law.c_max
+            and law.actuator.time_constant is None
+            and law not in found
+        ):
+            found.append(law)
+    return found
+
+
 def law_parameters(cls: type[Law]) -> list[str]:
     """Spec parameters of a law: its own fields, then the actuator limits."""
     own = [f.name for f in dataclasses.fields(cls) if f.name != "actuator"]
