@@ -21,7 +21,13 @@ SHORT = cs.CaseStudyConfig(duration=2.0)
 
 @pytest.fixture(scope="module")
 def study():
-    return cs.run_case_study(SHORT)
+    # "c": a lower-case class is the upper-case one (test_a_lower_case_class_is_the_class).
+    return cs.run_case_study(dataclasses.replace(SHORT, road_class="c"))
+
+
+def test_a_lower_case_class_is_the_class(study):
+    assert study.config.road_class == "C"  # the report had said "class c"
+    assert "ISO 8608 class C" in cs.format_tables(study)
 
 
 def test_report_is_written_and_self_contained(study, tmp_path):
@@ -172,6 +178,13 @@ def test_bad_settings_fail_before_any_work(tmp_path):
     assert info.value.problems == problems and said == []
     with pytest.raises(InputError, match="unknown name 'bogus'"):
         cs.run_case_study(cs.CaseStudyConfig(controller="bogus"), progress=said.append)
+    # Library settings the CLI does not set: lateral_class=None had run as "class None
+    # lateral roughness"; a lower-case class runs as the upper-case one (below).
+    problems = cs.check_config(cs.CaseStudyConfig(road_class="z", lateral_class=None))
+    assert problems == [
+        "road_class 'z': must be one of the ISO 8608 classes A, B, C, D, E, F, G, H",
+        "lateral_class None: must be one of the ISO 8608 classes A, B, C, D, E, F, G, H",
+    ]
     # "passive" made the active car a second passive one, still called active
     with pytest.raises(InputError, match="sets an active car beside the passive one"):
         cs.run_case_study(cs.CaseStudyConfig(controller="passive"), progress=said.append)

@@ -36,6 +36,7 @@ The paper's "Difference (%)" is (after - before) / after (checked against its Ta
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 from collections.abc import Callable
@@ -255,6 +256,13 @@ def check_config(config: CaseStudyConfig) -> list[str]:
         value = getattr(config, name)
         if not (isinstance(value, int) and not isinstance(value, bool) and value >= 0):
             problems.append(f"{name} = {value!r}: must be an integer >= 0")
+    from ridecast.road.spectrum import check_road_class
+
+    for name in ("road_class", "lateral_class"):  # None had run as "class None" roughness
+        try:
+            check_road_class(getattr(config, name), name)
+        except InputError as error:
+            problems.append(str(error))
     return problems
 
 
@@ -273,6 +281,13 @@ def run_case_study(
     problems = check_config(config)
     if problems:
         raise InputError(problems)
+    from ridecast.road.spectrum import check_road_class
+
+    config = dataclasses.replace(  # "c" is class C, and the report says so
+        config,
+        road_class=check_road_class(config.road_class),
+        lateral_class=check_road_class(config.lateral_class),
+    )
     vehicle = load_vehicle(config.vehicle)
     law = control.parse_controller(config.controller)
     if isinstance(law, control.Passive):  # the "active" car would be the passive one again
