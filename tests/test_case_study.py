@@ -522,3 +522,13 @@ def test_psd_tables_do_not_follow_the_sample_rate():
         four = coarse.tables["table4"][configuration], fine.tables["table4"][configuration]
         for key in ("front_quarter_vertical", "full_vertical_at_heave_mode"):
             assert four[1][key] == pytest.approx(four[0][key], rel=0.02)
+
+
+def test_table4_names_the_corners_of_its_quarter_cars(study, tmp_path):
+    # The quarter-car columns are the left corners' (the paper's No. 2 and 4); on a car
+    # asymmetric left to right the right ones differ, and the table had not said whose.
+    assert study.tables["table4"]["quarter_corners"] == {"front": "front_left", "rear": "rear_left"}
+    assert "of the front_left and rear_left corners" in cs.format_tables(study)
+    cs.write_outputs(study, tmp_path / "out")
+    report = (tmp_path / "out" / "report.html").read_text()
+    assert "front quarter (front_left)" in report and "rear quarter (rear_left)" in report

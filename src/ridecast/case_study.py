@@ -84,6 +84,11 @@ TABLE4_SEGMENT = 4.0
 
 #: The paper's Table 3: driver PSD at 1..10 Hz ((m/s^2)^2/Hz, presumably).
 PAPER_TABLE_3 = [0.25, 0.05, 1e-4, 1e-4, 1e-4, 2e-4, 1e-4, 1e-4, 5e-5, 1e-4]
+#: The corners whose quarter cars are Table 4's front and rear columns (the paper's
+#: suspensions No. 2 and 4, the left ones; a car asymmetric left to right differs on the
+#: right).
+TABLE4_QUARTER_CORNERS = {"front": "front_left", "rear": "rear_left"}
+
 #: The paper's Table 4: natural frequencies [Hz] and PSD values there.
 PAPER_TABLE_4 = {
     "frequency_hz": {"full": 1.2, "front_quarter": 1.3, "rear_quarter": 1.1},
@@ -483,7 +488,7 @@ def _tables(vehicle: Any, full: dict, quarter_cars: dict, fs: float) -> dict[str
         modal.modes(full_car(vehicle, seat=vehicle.seat is not None))
     )
     quarter = {}
-    for axle, corner in (("front", "front_left"), ("rear", "rear_left")):
+    for axle, corner in TABLE4_QUARTER_CORNERS.items():
         modes = modal.modes(quarter_car(vehicle, corner))
         quarter[axle] = min(m.undamped_frequency_hz for m in modes if m.undamped_frequency_hz)
     table4: dict[str, Any] = {
@@ -499,6 +504,7 @@ def _tables(vehicle: Any, full: dict, quarter_cars: dict, fs: float) -> dict[str
             "front_quarter": quarter["front"],
             "rear_quarter": quarter["rear"],
         },
+        "quarter_corners": dict(TABLE4_QUARTER_CORNERS),
         "paper": PAPER_TABLE_4,
     }
 
@@ -515,7 +521,7 @@ def _tables(vehicle: Any, full: dict, quarter_cars: dict, fs: float) -> dict[str
         ):
             f, p = spectrum(full[configuration][channel])
             entry[f"full_{label}_at_heave_mode"] = float(metrics.psd_at(f, p, [f_full])[0])
-        for axle, corner in (("front", "front_left"), ("rear", "rear_left")):
+        for axle, corner in TABLE4_QUARTER_CORNERS.items():
             f, p = spectrum(quarter_cars[configuration].corners[corner].sprung_acc)
             entry[f"{axle}_quarter_vertical"] = float(metrics.psd_at(f, p, [quarter[axle]])[0])
         table4[configuration] = entry
@@ -761,7 +767,8 @@ def format_tables(study: CaseStudy) -> str:
         f"  full car body modes: heave {f4['full_heave_mode']:.3f}, pitch "
         f"{f4['full_pitch_mode']:.3f}, roll {f4['full_roll_mode']:.3f} Hz (paper: first "
         "1.2 Hz); quarter cars: front "
-        f"{f4['front_quarter']:.3f} Hz (paper 1.3), rear {f4['rear_quarter']:.3f} Hz (paper 1.1)",
+        f"{f4['front_quarter']:.3f} Hz (paper 1.3), rear {f4['rear_quarter']:.3f} Hz (paper 1.1), "
+        f"of the {' and '.join(TABLE4_QUARTER_CORNERS.values())} corners",
         f"  PSD of the full car, all three channels read at its heave mode "
         f"{f4['full_heave_mode']:.3f} Hz (the paper's one column, 1.2 Hz; not at the pitch or "
         "roll mode); of each quarter car at its own mode",

@@ -249,6 +249,7 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
         ERROR_CHANNELS,
         PAPER_TABLE_3,
         TABLE3_SEGMENT,
+        TABLE4_QUARTER_CORNERS,
         paper_tables_disagreement,
         planar_model,
     )
@@ -372,7 +373,13 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
     )
     parts.append(
         _table_html(
-            ["", "full: heave mode", "pitch mode", "roll mode", "front quarter", "rear quarter"],
+            [
+                "",
+                "full: heave mode",
+                "pitch mode",
+                "roll mode",
+                *(f"{axle} quarter ({corner})" for axle, corner in TABLE4_QUARTER_CORNERS.items()),
+            ],
             [
                 [
                     "frequency [Hz]",
