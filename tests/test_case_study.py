@@ -453,6 +453,32 @@ def test_cli_out_is_a_folder_and_a_failed_run_leaves_none(tmp_path, monkeypatch)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]  # no empty new/out left
 
 
+def test_names_taken_in_the_out_folder_fail_before_the_run(tmp_path, monkeypatch):
+    # A folder named report.html, or a file named rig_active, had failed only after the run
+    # (with --json nothing printed at all).
+    from ridecast.cli import case_study as cli
+
+    (tmp_path / "out" / "report.html").mkdir(parents=True)
+    (tmp_path / "out" / "heave_seat.png").mkdir()
+    (tmp_path / "out" / "rig_active").write_text("")
+    (tmp_path / "out" / "rig_passive").mkdir()  # a rig directory already there: rewritten
+    assert cs.output_problems(tmp_path / "out") == [
+        f"--out {str(tmp_path / 'out')!r}: heave_seat.png is a folder; the case study writes "
+        "that file",
+        f"--out {str(tmp_path / 'out')!r}: report.html is a folder; the case study writes that "
+        "file",
+        f"--out {str(tmp_path / 'out')!r}: rig_active is a file; the case study writes that rig "
+        "directory",
+    ]
+    monkeypatch.setattr(cs, "run_case_study", lambda *a, **k: pytest.fail("the run started"))
+    parser = argparse.ArgumentParser()
+    cli.register(parser.add_subparsers())
+    args = parser.parse_args(["case-study", "--json", "--out", str(tmp_path / "out")])
+    with pytest.raises(InputError, match="rig_active is a file"):
+        args.func(args)
+    assert cs.output_problems(tmp_path / "new") == []  # nothing there yet: nothing taken
+
+
 def test_an_existing_directory_that_cannot_be_written_fails_before_the_run(tmp_path, monkeypatch):
     # An existing but read-only --out (/sys/kernel as root) passed, the run took its 18 s and
     # then failed on the first figure with the tables never printed. The probe is a

@@ -823,6 +823,26 @@ def format_tables(study: CaseStudy) -> str:
     return "\n".join(lines)
 
 
+def output_problems(directory: str | Path) -> list[str]:
+    """What in ``directory`` would stop :func:`write_outputs` (empty: nothing): a folder where
+    it writes a file (a figure, ``report.html``, ``case_study.json``), a file where it writes
+    a rig directory. Checked before the run, which they had failed only after."""
+    from ridecast.report import FIGURES
+
+    directory = Path(directory)
+    problems = [
+        f"--out {str(directory)!r}: {name} is a folder; the case study writes that file"
+        for name in (*FIGURES, "report.html", "case_study.json")
+        if (directory / name).is_dir()
+    ]
+    problems += [
+        f"--out {str(directory)!r}: rig_{name} is a file; the case study writes that rig directory"
+        for name in CONFIGURATIONS
+        if (directory / f"rig_{name}").exists() and not (directory / f"rig_{name}").is_dir()
+    ]
+    return problems
+
+
 def write_outputs(study: CaseStudy, directory: str | Path) -> dict[str, str]:
     """Write the figures (PNG), ``report.html``, ``case_study.json`` and the rig directories.
 

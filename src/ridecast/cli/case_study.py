@@ -81,10 +81,12 @@ def run(args: argparse.Namespace) -> int:
     problems = cs.check_config(config)
     if args.no_files and args.out is not None:
         problems.append("--out: --no-files writes nothing; give one or the other")
-    if problems:
-        raise InputError(problems)
     if args.out is None:
         args.out = DEFAULT_OUT
+    if not args.no_files:
+        problems += cs.output_problems(args.out)
+    if problems:
+        raise InputError(problems)
     if args.no_files:
         study = cs.run_case_study(config, progress=progress)
     else:
