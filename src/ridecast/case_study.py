@@ -275,7 +275,7 @@ def run_case_study(
     config: CaseStudyConfig | None = None, progress: Callable[[str], Any] | None = None
 ) -> CaseStudy:
     """Run the case study (module docstring); ``progress`` gets one message per step."""
-    from ridecast import control, decouple, rig
+    from ridecast import control, decouple, metrics, rig
     from ridecast import forecast as fc
     from ridecast.models import full_car
     from ridecast.road import road_wheel_inputs
@@ -353,12 +353,12 @@ def run_case_study(
     tables = _tables(vehicle, full, quarter_cars, 1.0 / config.dt)
     tables["lateral"] = {
         name: {
-            "lateral_acc_rms": _rms(full14[name]["lateral_acc"]),
-            "yaw_acc_rms": _rms(full14[name]["yaw_acc"]),
-            "heave_acc_rms_full14": _rms(full14[name]["heave_acc"]),
-            "heave_acc_rms_full8": _rms(full[name]["heave_acc"]),
-            "roll_acc_rms_full14": _rms(full14[name]["roll_acc"]),
-            "roll_acc_rms_full8": _rms(full[name]["roll_acc"]),
+            "lateral_acc_rms": float(metrics.rms(full14[name]["lateral_acc"])),
+            "yaw_acc_rms": float(metrics.rms(full14[name]["yaw_acc"])),
+            "heave_acc_rms_full14": float(metrics.rms(full14[name]["heave_acc"])),
+            "heave_acc_rms_full8": float(metrics.rms(full[name]["heave_acc"])),
+            "roll_acc_rms_full14": float(metrics.rms(full14[name]["roll_acc"])),
+            "roll_acc_rms_full8": float(metrics.rms(full[name]["roll_acc"])),
         }
         for name in CONFIGURATIONS
     }
@@ -395,10 +395,6 @@ def run_case_study(
 
 def _paper_order() -> list[tuple[int, str]]:
     return sorted(((i, c) for c, i in PAPER_CORNER_INDEX.items()), key=lambda item: item[0])
-
-
-def _rms(values: np.ndarray) -> float:
-    return float(np.sqrt(np.mean(np.square(values))))
 
 
 def _stats(values: np.ndarray) -> dict[str, float]:
