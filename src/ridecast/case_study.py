@@ -626,12 +626,12 @@ def _sliding_finding(law: Any) -> str | None:
     return (
         f"The active law ({law.describe()}) switches its damper without a valve lag: it slides "
         "on v_b = 0, so its switching instants, and with them the waveforms of the body "
-        "accelerations, move with the integration step and with any change of the car (on "
-        "wu2020 and this road: heave_acc by 13 % from 20 to 40 RK4 steps per sample, by 12 % "
-        "for a 1e-5 change of one tyre's stiffness). Every active forecast error below is "
-        "floored by that, the methods' own error hidden under it; the RMS values move by "
-        "1-2 % only. A valve lag makes the law well-posed (time_constant=0.005: 0.8 %; "
-        "ridecast.control.ideal_on_off)."
+        "accelerations, move with the integration step and with any change of the car "
+        "(measured on wu2020 on the default road: heave_acc by 13 % from 20 to 40 RK4 steps "
+        "per sample, by 12 % for a 1e-5 change of one tyre's stiffness). Every active "
+        "forecast error is floored by that, the methods' own error hidden under it; the RMS "
+        "values move by 1-2 % only. A valve lag makes the law well-posed (time_constant=0.005: "
+        "0.8 %; ridecast.control.ideal_on_off)."
     )
 
 
