@@ -655,11 +655,11 @@ def test_a_whole_float_substeps_is_taken(wu2020):
     assert run.substeps == 2 and isinstance(run.substeps, int)
 
 
-def test_an_ideal_on_off_damper_slides_and_a_valve_lag_makes_it_well_posed(wu2020):
+def test_an_ideal_on_off_damper_slides_and_a_valve_lag_removes_the_step_dependence(wu2020):
     # ideal_on_off's claim, on a quarter car (class C, 20 m/s, 5 s, dt = 5 ms): without a
     # valve lag the on/off law slides on v_b = 0, its switching instants move with the RK4
     # step and heave_acc's waveform with them (measured 16 % from 20 to 40 steps per sample),
-    # while its RMS moves by 1 %; a 5 ms lag makes it well-posed (0.6 %). Bounds: half and
+    # while its RMS moves by 1 %; a 5 ms lag removes that (0.6 %). Bounds: half and
     # about three times the measured values, either side of the 2 % between them.
     from ridecast.control import ideal_on_off, parse_controller
 
@@ -669,10 +669,11 @@ def test_an_ideal_on_off_damper_slides_and_a_valve_lag_makes_it_well_posed(wu202
     ).realization(0)
     inputs = wheel_inputs(profile, wu2020, 20.0, 5.0, 0.005)
 
-    def step_dependence(law):
+    def step_dependence(law, channel="heave_acc"):
         coarse = run_controlled(model, None, inputs, law)
         fine = run_controlled(model, None, inputs, law, substeps=2 * coarse.substeps)
-        a, b = coarse.values[0, 0], fine.values[0, 0]  # heave_acc
+        index = coarse.channels.index(channel)
+        a, b = coarse.values[index, 0], fine.values[index, 0]
         rms = np.sqrt(np.mean(b**2))
         return np.sqrt(np.mean((a - b) ** 2)) / rms, abs(np.sqrt(np.mean(a**2)) / rms - 1)
 
@@ -680,6 +681,9 @@ def test_an_ideal_on_off_damper_slides_and_a_valve_lag_makes_it_well_posed(wu202
     lagged = parse_controller("semi_skyhook:time_constant=0.005")
     waveform, rms = step_dependence(ideal)
     assert waveform > 0.08 and rms < 0.03
+    # The states converge (the law is well-posed; what moves is the sampled acceleration,
+    # read on either side of the switch): travel measured 0.3 %, bound 2 % as the lag's.
+    assert step_dependence(ideal, "front_left_travel")[0] < 0.02
     assert step_dependence(lagged)[0] < 0.02
     # The predicate: the ideal on/off damper once, not the lagged one, nor one whose two
     # settings are equal (a passive damper), nor an active law.

@@ -868,6 +868,11 @@ def test_an_ideal_on_off_law_is_said_to_floor_the_errors():
     records = rig.virtual_rig_from_inputs(vehicle, inputs, controller=ideal)
     with pytest.warns(RidecastWarning, match="semi_skyhook switches its damper without a valve"):
         fc.direct_simulation(records, vehicle, controller=ideal)
+    # The lag is advised as another damper, not as a finer model of this one (with 5 ms the
+    # case study's heave_acc RMS is 0.854 m/s^2 against 0.716, the passive car's 0.809; the
+    # warning had offered it as the fix, "0.8 %").
+    with pytest.warns(RidecastWarning, match="removes that but is another damper"):
+        fc.direct_simulation(records, vehicle, controller=ideal)
     lagged = parse_controller("semi_skyhook:time_constant=0.005")
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -875,5 +880,11 @@ def test_an_ideal_on_off_law_is_said_to_floor_the_errors():
     # The case study's finding, for the same law only.
     assert "slides on v_b = 0" in case_study._sliding_finding(ideal)
     assert "semi_skyhook: damper F = -c v_r" in case_study._sliding_finding(ideal)
+    # Not every error is the floor: the case study's open-loop replay keeps 35 % for heave_acc
+    # with a 5 ms valve lag, and its seat_acc errors (36-39 %) are not the sliding's (the seat
+    # is step-robust to 0.6 %); it had said "Every active forecast error below is floored".
+    finding = case_study._sliding_finding(ideal)
+    assert "Every active forecast error" not in finding and "open-loop replay" in finding
+    assert "another damper" in finding
     assert case_study._sliding_finding(lagged) is None
     assert case_study._sliding_finding(parse_controller("skyhook")) is None

@@ -618,20 +618,26 @@ def paper_tables_disagreement() -> str:
 
 def _sliding_finding(law: Any) -> str | None:
     """The finding for an on/off damper without a valve lag (:func:`control.ideal_on_off`):
-    its waveforms, and so every forecast's error against them, depend on the step."""
+    its body accelerations' waveforms, and so the forecasts' errors on them, depend on the
+    step; the rest of those errors, and a valve lag's cost, said beside it."""
     from ridecast.control import ideal_on_off
 
     if not ideal_on_off(law):
         return None
     return (
         f"The active law ({law.describe()}) switches its damper without a valve lag: it slides "
-        "on v_b = 0, so its switching instants, and with them the waveforms of the body "
-        "accelerations, move with the integration step and with any change of the car "
-        "(measured on wu2020 on the default road: heave_acc by 13 % from 20 to 40 RK4 steps "
-        "per sample, by 12 % for a 1e-5 change of one tyre's stiffness). Every active "
-        "forecast error is floored by that, the methods' own error hidden under it; the RMS "
-        "values move by 1-2 % only. A valve lag makes the law well-posed (time_constant=0.005: "
-        "0.8 %; ridecast.control.ideal_on_off)."
+        "on v_b = 0, and the stepper's samples read the damper on either side of the switch, "
+        "so the waveforms of the body accelerations move with the integration step and with "
+        "any change of the car (measured on wu2020 on the default road: heave_acc by 13 % "
+        "from 20 to 40 RK4 steps per sample, by 12-15 % for a 1e-5 change of one tyre's "
+        "stiffness; the RMS "
+        "values by 1-2 %, travel and seat acceleration within 1 %). That floors the active "
+        "body-acceleration errors (13 % with the loop closed on the law); the rest is "
+        "the open-loop replay of the rig's damper force (with a 5 ms valve lag heave_acc is "
+        "still 35 % off, and seat_acc, which the sliding leaves alone, is off here too). A "
+        "valve lag removes the step dependence but is another damper (time_constant=0.005: "
+        "heave_acc RMS 0.854 against 0.716 m/s^2, the passive car's 0.809; "
+        "ridecast.control.ideal_on_off)."
     )
 
 

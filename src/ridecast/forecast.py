@@ -1045,10 +1045,12 @@ def direct_simulation(
     if sliding:
         warnings.warn(
             f"controller: {sliding[0].spec_name} switches its damper without a valve lag and "
-            "slides on v_b = 0; the reference's body-acceleration waveforms then move by about "
-            "13 % with the integration step (its switching instants do), which floors every "
-            "method's waveform error; RMS values stay within 1-2 %. Give the law a valve lag, "
-            "e.g. time_constant=0.005 (0.8 %) (ridecast.control.ideal_on_off)",
+            "slides on v_b = 0; the reference's sampled body accelerations read the damper "
+            "on either side of the switch, so their waveforms move by about 13 % with the "
+            "integration step (RMS values 1-2 %; travel, tyre force and seat acceleration "
+            "within 1 %), which floors every method's error on them. A valve lag (e.g. "
+            "time_constant=0.005) removes that but is another damper: on wu2020 it raises "
+            "heave_acc's RMS by 19 % (ridecast.control.ideal_on_off)",
             RidecastWarning,
             stacklevel=user_stacklevel(),
         )

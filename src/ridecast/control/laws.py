@@ -510,14 +510,20 @@ def ideal_on_off(controller: Any) -> list[Law]:
     without a valve lag (:class:`OnOffSkyhook`, c_min < c_max, no ``time_constant``), each
     once.
 
-    Such a law slides on v_b = 0: its switching instants move with the integration step and
-    with any change of the car, and with them the waveforms of the body accelerations and of
-    the damper force, while their RMS values stay within 1-2 %. Measured on the case study's
-    road (wu2020 full8, class C, 20 m/s, dt = 5 ms): heave_acc's waveform changes by 13 %
-    (relative RMS) from 20 to 40 RK4 steps per sample, and by 12 % when one tyre's stiffness
-    changes by 1e-5; its RMS by 1.3 % from 20 to 160 steps. A valve lag makes the law
-    well-posed: 0.8 % with time_constant = 5 ms, 0.2 % with 20 ms (a CDC valve's response:
-    5-20 ms). See also :data:`ridecast.control.stepper.SWITCHING_STEP`.
+    Such a law slides on v_b = 0 where the spring force lies between the two damper forces
+    (Filippov: the body point's velocity stays 0 there, its acceleration 0). The law is
+    well-posed and the states converge with the step (first order: wu2020 full8, class C,
+    20 m/s, dt = 5 ms, travel within 0.3 % from 20 to 40 RK4 steps per sample, the
+    sample-interval mean of heave_acc 2.2, 1.0, 0.55 % as the step halves from 20 steps);
+    what does not converge is the stepper's output at a sample, whose state chatters across
+    v_b = 0 and so reads the damper at c_min or c_max instead of its sliding force: the
+    waveforms of the body accelerations and of the damper force (heave_acc 13 % from 20 to
+    40 steps and 12-15 % when one tyre's stiffness changes by 1e-5; RMS 1.3 % from 20 to
+    160 steps), not those of travel, tyre force or seat acceleration (within 0.6 %). A
+    valve lag removes the step dependence (0.8 % with time_constant = 5 ms, 0.2 % with 20
+    ms; a CDC valve's response: 5-20 ms), but it is another damper, not a finer model of
+    this one: with 5 ms heave_acc's RMS is 0.854 m/s^2 against the ideal law's 0.716 and the
+    passive car's 0.809. See also :data:`ridecast.control.stepper.SWITCHING_STEP`.
     """
     laws = controller.values() if isinstance(controller, dict) else [controller]
     found: list[Law] = []
