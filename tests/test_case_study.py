@@ -133,8 +133,9 @@ def test_report_header_and_findings(study):
     # The law as run, not only as typed ("skyhook:" runs c_sky = 2500 without limits), in
     # an engineer's words (it had been the repr, "Skyhook(c_sky=3000.0, actuator=...)").
     assert (
-        "that is skyhook: F = -c_sky v_b (v_b the body's velocity above the wheel), c_sky = "
-        "3000 N s/m; actuator |F| <= 2000 N, dead band 200 N (smaller commands give 0) "
+        "that is skyhook: F = -c_sky v_b (F > 0 extending the suspension, v_b the body's "
+        "velocity above the wheel, z up), c_sky = 3000 N s/m; actuator |F| <= 2000 N, dead "
+        "band 200 N (smaller commands give 0) "
         "(assumed: the paper gives no control law)" in config
     )
     assert "Skyhook(" not in config and "Actuator(" not in config

@@ -263,9 +263,16 @@ def test_describe_says_the_law_for_an_engineer():
     # actuator=Actuator(f_max=2000.0, f_min=200.0, time_constant=None))".
     law = parse_controller("skyhook:c_sky=3000,f_max=2000,f_min=200")
     assert law.describe() == (
-        "skyhook: F = -c_sky v_b (v_b the body's velocity above the wheel), c_sky = 3000 N s/m; "
-        "actuator |F| <= 2000 N, dead band 200 N (smaller commands give 0)"
+        "skyhook: F = -c_sky v_b (F > 0 extending the suspension, v_b the body's velocity above "
+        "the wheel, z up), c_sky = 3000 N s/m; actuator |F| <= 2000 N, dead band 200 N (smaller "
+        "commands give 0)"
     )
+    # Every formula says its signs (the module docstring's): "F = c_ground v_w" and
+    # "v_b v_r > 0" had read either way, v_r being compression-positive in many textbooks.
+    for cls in (Skyhook, Groundhook, Hybrid):
+        assert "F > 0 extending the suspension" in cls().describe() and "z up" in cls.formula
+    for cls in (OnOffSkyhook, ContinuousSkyhook):
+        assert "v_r = v_b - v_w the travel rate, > 0 extending" in cls().describe()
     assert (
         Skyhook()
         .describe()

@@ -192,10 +192,11 @@ class Law:
         return dataclasses.replace(self, actuator=dataclasses.replace(self.actuator, **limits))
 
     def describe(self) -> str:
-        """The law for an engineer (the repr is for Python): name, formula, parameters with
-        their units, actuator limits, e.g. ``skyhook: F = -c_sky v_b (v_b the body's velocity
-        above the wheel), c_sky = 3000 N s/m; actuator |F| <= 2000 N, dead band 200 N (smaller
-        commands give 0)``."""
+        """The law for an engineer (the repr is for Python): name, formula with its sign
+        convention (the module docstring's), parameters with their units, actuator limits,
+        e.g. ``skyhook: F = -c_sky v_b (F > 0 extending the suspension, v_b the body's
+        velocity above the wheel, z up), c_sky = 3000 N s/m; actuator |F| <= 2000 N, dead
+        band 200 N (smaller commands give 0)``."""
         values = []
         for item in dataclasses.fields(self):
             if item.name != "actuator":
@@ -250,7 +251,10 @@ class Skyhook(LocalActiveLaw):
     c_sky: float = 2500.0
     actuator: Actuator = field(default_factory=Actuator)
     spec_name: ClassVar[str] = "skyhook"
-    formula: ClassVar[str] = "F = -c_sky v_b (v_b the body's velocity above the wheel)"
+    formula: ClassVar[str] = (
+        "F = -c_sky v_b (F > 0 extending the suspension, v_b the body's velocity above the "
+        "wheel, z up)"
+    )
 
     def __post_init__(self) -> None:
         self._check_actuator()
@@ -276,7 +280,9 @@ class Groundhook(LocalActiveLaw):
     c_ground: float = 1500.0
     actuator: Actuator = field(default_factory=Actuator)
     spec_name: ClassVar[str] = "groundhook"
-    formula: ClassVar[str] = "F = c_ground v_w (v_w the wheel's velocity)"
+    formula: ClassVar[str] = (
+        "F = c_ground v_w (F > 0 extending the suspension, v_w the wheel's velocity, z up)"
+    )
 
     def __post_init__(self) -> None:
         self._check_actuator()
@@ -308,8 +314,8 @@ class Hybrid(LocalActiveLaw):
     actuator: Actuator = field(default_factory=Actuator)
     spec_name: ClassVar[str] = "hybrid"
     formula: ClassVar[str] = (
-        "F = -alpha c_sky v_b + (1 - alpha) c_ground v_w (v_b, v_w the velocities of the body"
-        " above the wheel and of the wheel)"
+        "F = -alpha c_sky v_b + (1 - alpha) c_ground v_w (F > 0 extending the suspension; v_b, "
+        "v_w the velocities of the body above the wheel and of the wheel, z up)"
     )
 
     def __post_init__(self) -> None:
@@ -371,7 +377,8 @@ class OnOffSkyhook(SemiActiveLaw):
     spec_name: ClassVar[str] = "semi_skyhook"
     formula: ClassVar[str] = (
         "damper F = -c v_r, c = c_max where v_b v_r > 0, else c_min (v_b the body's velocity "
-        "above the wheel, v_r the travel rate; replaces the passive damper)"
+        "above the wheel, z up, v_r = v_b - v_w the travel rate, > 0 extending; replaces the "
+        "passive damper)"
     )
 
     def __post_init__(self) -> None:
@@ -405,8 +412,8 @@ class ContinuousSkyhook(SemiActiveLaw):
     spec_name: ClassVar[str] = "continuous_skyhook"
     formula: ClassVar[str] = (
         "damper F = -c v_r, c = clip(c_sky v_b / v_r, c_min, c_max) where v_b v_r > 0, else "
-        "c_min (v_b the body's velocity above the wheel, v_r the travel rate; replaces the "
-        "passive damper)"
+        "c_min (v_b the body's velocity above the wheel, z up, v_r = v_b - v_w the travel "
+        "rate, > 0 extending; replaces the passive damper)"
     )
 
     def __post_init__(self) -> None:
