@@ -37,7 +37,6 @@ The paper's "Difference (%)" is (after - before) / after (checked against its Ta
 from __future__ import annotations
 
 import dataclasses
-import math
 import sys
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
@@ -225,9 +224,11 @@ def check_config(config: CaseStudyConfig) -> list[str]:
             "PSD at 10 Hz: sample rate above 20 Hz)"
         )
     if not problems:
+        from ridecast.road.wheels import sample_count
+
         # Table 3's own Welch grid: an odd segment stops short of fs / 2 (41 samples of
         # 0.049 s reach 9.96 Hz, and the table failed after the whole run).
-        samples = math.floor(config.duration / config.dt * (1.0 + 1e-9)) + 1
+        samples = sample_count(config.duration, config.dt)
         segment = table3_segment(1.0 / config.dt, samples)
         top = (segment // 2) / (segment * config.dt)
         if top < 10.0:

@@ -164,6 +164,13 @@ def _segments(
     return index, position - start, distance[index + 1] - start
 
 
+def sample_count(duration: float, dt: float) -> int:
+    """Samples at t = 0, dt, ... up to ``duration`` [s] inclusive: floor(duration / dt) + 1,
+    a duration that is a whole number of steps up to rounding (10 s / 0.005 s) keeping its
+    last sample."""
+    return math.floor(duration / dt * (1.0 + 1e-9)) + 1
+
+
 def wheel_inputs(
     profile: RoadProfile,
     vehicle: Any,
@@ -220,7 +227,7 @@ def wheel_inputs(
         raise InputError(f"dt = {dt!r}: must be positive [s]")
     if not math.isfinite(duration) or duration < 0.0:
         raise InputError(f"duration = {duration!r}: must be non-negative [s]")
-    n_time = math.floor(duration / dt * (1.0 + 1e-9)) + 1
+    n_time = sample_count(duration, dt)
     if n_time > 5e8:
         raise InputError(f"duration / dt = {n_time}: too many time steps")
     time = np.arange(n_time) * dt
