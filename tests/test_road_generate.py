@@ -319,9 +319,9 @@ def test_filter_matches_psd_and_iso_fit(road_class):
 
 
 def test_filter_aliasing_matches_the_sampled_psd():
-    # The sampled filter road's PSD is the continuous one times (pi n dx / sin(pi n dx))^2
-    # (the n^-2 tail folded in; exact as n_c -> 0, and n_c = 0.011 << n here). At dx = 0.25 m
-    # that is x 1.23-2.3 over 1-1.9 cycles/m, measured by Welch on an independent road.
+    # The sampled filter road's PSD over ISO 8608: about (pi n dx / sin(pi n dx))^2 (the n^-2
+    # tail folded in), exactly the AR(1) spectrum's ratio. At dx = 0.25 m that is x 1.23-2.3
+    # over 1-1.9 cycles/m, measured by Welch on an independent road.
     dx = 0.25
     with pytest.warns(RidecastWarning, match="folds into the samples"):
         batch = iso8608_profiles(
@@ -331,11 +331,17 @@ def test_filter_aliasing_matches_the_sampled_psd():
     upper = (frequency >= 1.0) & (frequency <= 1.9)
     factor = np.array([filter_aliasing(n, dx) for n in frequency[upper]])
     assert factor.min() > 1.2 and factor.max() > 2.0  # a test of the factor, not of 1
-    ratio = psd[upper] / (_filter_psd(frequency[upper], 256e-6) * factor)
+    iso = 256e-6 * 0.1**2 / frequency[upper] ** 2
+    ratio = psd[upper] / (iso * factor)
     # 4 x 99 Welch averages: ~5 % per bin, the mean over ~180 bins ~0.4 %; 3 % allows the
-    # Hann window's leakage and the n_c term.
+    # Hann window's leakage.
     assert np.mean(ratio) == pytest.approx(1.0, abs=0.03)
     assert filter_aliasing(2.0, dx) == np.inf  # at the Nyquist frequency: no continuous PSD
+    # Its limits: the folding formula for n >> n_c (2.83 cycles/m at 5 cm: 1.06856, exact
+    # 1.06854), the corner's roll-off n^2 / (n^2 + n_c^2) as dx -> 0, both to 1e-4.
+    phase = np.pi * 2.83 * 0.05
+    assert filter_aliasing(2.83, 0.05) == pytest.approx((phase / np.sin(phase)) ** 2, rel=1e-4)
+    assert filter_aliasing(1.0, 1e-6, corner=0.5) == pytest.approx(1 / 1.25, rel=1e-4)
 
 
 def test_filter_aliasing_warning_and_its_advice():
@@ -356,6 +362,9 @@ def test_filter_aliasing_warning_and_its_advice():
         iso8608_profile("C", 6.0, 0.06, seed=1, method="filter")
     with pytest.warns(RidecastWarning, match="31 % above ISO 8608 at 2.83"):
         ShapingFilterRoad("C", dx=0.1)  # a stream has no band: checked at the default's top
+    # A corner of 0.5 cycles/m rolls the PSD off 3 % below ISO 8608 at 2.83 cycles/m: 28 %.
+    with pytest.warns(RidecastWarning, match="28 % above ISO 8608 at 2.83"):
+        iso8608_profile("C", 100.0, 0.1, seed=1, method="filter", band=(0.5, 2.83))
 
 
 def test_filter_variance():

@@ -484,25 +484,44 @@ def _check_filter_waviness(waviness: float) -> None:
 FILTER_ALIASING = 0.10
 
 
-def filter_aliasing(frequency: float, dx: float) -> float:
-    """(pi n dx / sin(pi n dx))^2: the sampled shaping filter's PSD over the continuous one
-    at spatial frequency ``n`` = ``frequency`` [cycles/m] below the Nyquist frequency
-    1 / (2 dx) (the aliases of the n^-2 spectrum folded into the samples; see the module
-    docstring), inf at or above it."""
-    phase = np.pi * frequency * dx
-    return math.inf if phase >= 0.5 * np.pi else (phase / math.sin(phase)) ** 2
+def filter_aliasing(frequency: float, dx: float, corner: float = DEFAULT_BAND[0]) -> float:
+    """The sampled shaping filter's PSD over ISO 8608's (w = 2) at spatial frequency n =
+    ``frequency`` [cycles/m] below the Nyquist frequency 1 / (2 dx), for the filter's
+    ``corner`` n_c [cycles/m]; inf at or above the Nyquist frequency.
+
+    Exact for the AR(1) samples (module docstring), a = exp(-2 pi n_c dx):
+
+        pi dx (1 - a^2) n^2 / (n_c (1 - 2 a cos(2 pi n dx) + a^2)),
+
+    which tends to (pi n dx / sin(pi n dx))^2 for n >> n_c (the n^-2 spectrum's aliases
+    folded into the samples) and to n^2 / (n^2 + n_c^2) as dx -> 0 (the corner's roll-off).
+    """
+    if np.pi * frequency * dx >= 0.5 * np.pi:
+        return math.inf
+    # 1 - 2 a cos(2 x) + a^2 = (1 - a)^2 + 4 a sin^2(x), with expm1: no cancellation at small dx
+    a = math.exp(-2.0 * np.pi * corner * dx)
+    one_minus_a = -math.expm1(-2.0 * np.pi * corner * dx)
+    folded = one_minus_a**2 + 4.0 * a * math.sin(np.pi * frequency * dx) ** 2
+    return np.pi * dx * one_minus_a * (1.0 + a) * frequency**2 / (corner * folded)
 
 
-def _warn_filter_aliasing(upper: float, dx: float) -> None:
-    """Warn when aliasing lifts the filter road's PSD more than :data:`FILTER_ALIASING` at
-    ``upper`` [cycles/m] (the band's upper limit), naming the dx that keeps it within."""
-    excess = filter_aliasing(upper, dx) - 1.0
+def _warn_filter_aliasing(upper: float, dx: float, corner: float) -> None:
+    """Warn when aliasing lifts the filter road's PSD more than :data:`FILTER_ALIASING` over
+    ISO 8608 at ``upper`` [cycles/m] (the band's upper limit), naming the dx that keeps it
+    within."""
+    excess = filter_aliasing(upper, dx, corner) - 1.0
     if excess <= FILTER_ALIASING:
         return
     from scipy.optimize import brentq  # lazy: only on this warning's path
 
-    # The phase pi n dx at which the excess is FILTER_ALIASING (0.532 for 10 %).
-    phase = brentq(lambda x: filter_aliasing(x / np.pi, 1.0) - 1.0 - FILTER_ALIASING, 1e-3, 1.5)
+    # The spacing at which the excess is FILTER_ALIASING (0.0598 m at 2.83 cycles/m); the
+    # excess grows with dx, from below 0 (the corner's roll-off) to inf at the Nyquist limit.
+    nyquist_dx = 0.5 / upper
+    largest = brentq(
+        lambda h: filter_aliasing(upper, h, corner) - 1.0 - FILTER_ALIASING,
+        1e-9 * nyquist_dx,
+        nyquist_dx * (1.0 - 1e-12),
+    )
     where = (
         f"{100.0 * excess:.0f} % above ISO 8608 at {upper:g} cycles/m"
         if math.isfinite(excess)
@@ -510,10 +529,10 @@ def _warn_filter_aliasing(upper: float, dx: float) -> None:
     )
     warnings.warn(
         f"method='filter' at dx = {dx:g} m: the sampled shaping filter is not band-limited "
-        f"and its spectrum folds into the samples ((pi n dx / sin(pi n dx))^2 times ISO 8608): "
-        f"{where}, and a fit reads a lower waviness; dx <= "
-        f"{round_down(phase / (np.pi * upper)):g} m keeps it within "
-        f"{100.0 * FILTER_ALIASING:.0f} % up to {upper:g} cycles/m",
+        f"and its spectrum folds into the samples (about (pi n dx / sin(pi n dx))^2 times "
+        f"ISO 8608): {where}, and a fit reads a lower waviness; dx <= "
+        f"{round_down(largest):g} m keeps it within {100.0 * FILTER_ALIASING:.0f} % up to "
+        f"{upper:g} cycles/m",
         RidecastWarning,
         stacklevel=user_stacklevel(),
     )
@@ -649,7 +668,7 @@ class ShapingFilterRoad:
         _check_grid(dx, dx)
         self.dx = float(dx)
         self.corner = _check_corner(corner)
-        _warn_filter_aliasing(DEFAULT_BAND[1], self.dx)
+        _warn_filter_aliasing(DEFAULT_BAND[1], self.dx, self.corner)
         self.correlation = correlation
         self._rng = random_generator(seed)
         self._last: list[float | None] = [None, None]
@@ -742,7 +761,7 @@ def iso8608_profiles(
             )
     else:
         _check_filter_waviness(waviness)
-        _warn_filter_aliasing(band[1], dx)
+        _warn_filter_aliasing(band[1], dx, band[0])
     # tracks[2 j], tracks[2 j + 1]: left and right of level j (vertical, then lateral).
     tracks = np.empty((2 * len(levels), realizations, n_points))
     if method == "harmonic":
