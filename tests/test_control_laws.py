@@ -281,8 +281,11 @@ def test_describe_says_the_law_for_an_engineer():
     damper = OnOffSkyhook(actuator=Actuator(f_max=3000.0, time_constant=0.01))
     assert damper.describe().endswith(
         "c_min = 300 N s/m, c_max = 4000 N s/m; damper blow-off at 3000 N, "
-        "first-order lag tau = 0.01 s"
+        "valve lag on the damping coefficient tau = 0.01 s"
     )
+    # A damper has no dead band to be without (f_min is refused for one), and its lag acts
+    # on its coefficient, not its force (Actuator's docstring).
+    assert OnOffSkyhook().describe().endswith("; ideal damper (no blow-off or valve lag)")
     assert "reference = inertial" in LQR(reference="inertial").describe()
     for cls in (Passive, Skyhook, Groundhook, Hybrid, OnOffSkyhook, ContinuousSkyhook, LQR):
         law = cls()

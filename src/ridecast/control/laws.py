@@ -127,9 +127,12 @@ class Actuator:
         """The limits in words, e.g. ``actuator |F| <= 2000 N, dead band 200 N (smaller
         commands give 0)``; ``damper``: a semi-active damper's, whose f_max is a blow-off
         valve (``damper blow-off at 2000 N``)."""
-        noun = "damper" if damper else "actuator"
-        if self.is_ideal:
-            return f"ideal {noun} (no force limit, dead band or lag)"
+        if self.is_ideal:  # a damper has no dead band (f_min is refused for one)
+            return (
+                "ideal damper (no blow-off or valve lag)"
+                if damper
+                else ("ideal actuator (no force limit, dead band or lag)")
+            )
         parts = []
         if self.f_max is not None:
             limit = "blow-off at" if damper else "|F| <="
@@ -137,8 +140,9 @@ class Actuator:
         if self.f_min:
             parts.append(f"dead band {self.f_min:g} N (smaller commands give 0)")
         if self.time_constant is not None:
-            parts.append(f"first-order lag tau = {self.time_constant:g} s")
-        return f"{noun} " + ", ".join(parts)
+            lag = "valve lag on the damping coefficient" if damper else "first-order lag"
+            parts.append(f"{lag} tau = {self.time_constant:g} s")
+        return ("damper " if damper else "actuator ") + ", ".join(parts)
 
 
 def limit_force(
