@@ -606,8 +606,7 @@ def _forces(records: RigRecords, vehicle: Vehicle) -> dict[str, NDArray[np.float
     from ridecast.simulate import lsim_foh
 
     ss = body_model(vehicle).state_space(actuators=True)
-    dt = float(records.time[1] - records.time[0])  # RigRecords: one uniform time base
-    outputs = lsim_foh(ss.A, ss.B, ss.C, ss.D, records.forces(), dt)
+    outputs = lsim_foh(ss.A, ss.B, ss.C, ss.D, records.forces(), records.dt)
     out = dict(zip(ss.outputs, outputs, strict=True))
     body = np.vstack([out["heave_acc"], out["roll_acc"], out["pitch_acc"]])
     channels = _body_channels(vehicle, records.time, body)

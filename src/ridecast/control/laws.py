@@ -127,12 +127,10 @@ class Actuator:
         """The limits in words, e.g. ``actuator |F| <= 2000 N, dead band 200 N (smaller
         commands give 0)``; ``damper``: a semi-active damper's, whose f_max is a blow-off
         valve (``damper blow-off at 2000 N``)."""
-        if self.is_ideal:  # a damper has no dead band (f_min is refused for one)
-            return (
-                "ideal damper (no blow-off or valve lag)"
-                if damper
-                else ("ideal actuator (no force limit, dead band or lag)")
-            )
+        if self.is_ideal and damper:  # a damper has no dead band (f_min is refused for one)
+            return "ideal damper (no blow-off or valve lag)"
+        if self.is_ideal:
+            return "ideal actuator (no force limit, dead band or lag)"
         parts = []
         if self.f_max is not None:
             limit = "blow-off at" if damper else "|F| <="
