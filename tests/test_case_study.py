@@ -143,6 +143,9 @@ def test_report_header_and_findings(study):
     assert "doi:10.18494/SAM.2020.2682" in report and "<html lang='en'>" in report
     # The paper's two tables of one quantity disagree, and the report says so.
     assert "No. 1: max 12.54 against 14.44, std 7.17 against 7.33" in report
+    # Table 1's "Ref. 2" column is said to be the paper's reference, in both outputs.
+    assert "Ref. 2: the paper's second reference" in report
+    assert "Ref. 2: the paper's second reference" in cs.format_tables(study)
     # Every forecast method is explained, and the exact assembly is called a check.
     for method in cs.FORECAST_METHODS:
         assert f"<li><b>{method}</b>" in report

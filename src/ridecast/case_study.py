@@ -51,6 +51,12 @@ from ridecast.names import FORECAST_METHODS
 from ridecast.vehicle import PAPER_CORNER_INDEX
 
 #: The paper's Table 1 (m/s^2): quarter suspensions No. 1 and 2, Ref. 2 vs the paper.
+#: Ref. 2 is the paper's second reference, the source of its car's parameters and of the
+#: active-control results it compares with (its reference list is not in the text we have).
+REF2_NOTE = (
+    "Ref. 2: the paper's second reference, the source of its car's parameters and of the "
+    "active-control results its Table 1 compares with"
+)
 PAPER_TABLE_1 = {
     1: {"max": {"ref2": 11.68, "paper": 12.54}, "std": {"ref2": 6.83, "paper": 7.17}},
     2: {"max": {"ref2": 11.68, "paper": 12.32}, "std": {"ref2": 6.83, "paper": 7.09}},
@@ -737,6 +743,7 @@ def format_tables(study: CaseStudy) -> str:
             f"{r['paper_std_ref2']:>7.2f}"
         )
     lines += [
+        f"  ({REF2_NOTE})",
         "",
         "Table 2 - sprung acceleration after (independent quarter car) and before (corner of "
         "the full car) decoupling [m/s^2]; difference = (after - before) / after",

@@ -248,6 +248,7 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
         CONFIGURATIONS,
         ERROR_CHANNELS,
         PAPER_TABLE_3,
+        REF2_NOTE,
         TABLE3_SEGMENT,
         TABLE4_QUARTER_CORNERS,
         paper_tables_disagreement,
@@ -304,7 +305,8 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
         f"the same quantity for suspensions No. 1 and 2, yet differ ({clash}): an "
         "inconsistency of the paper. Here both tables read one quantity. The paper does not "
         "say whether its Table 2 is of the passive or the controlled car; its values are shown "
-        "beside both. Ours are the noise-free virtual rig's.</p>"
+        "beside both. Ours are the noise-free virtual rig's. "
+        f"{html.escape(REF2_NOTE, quote=False)}.</p>"
     )
     parts.append(
         "<h2>Table 2 - sprung acceleration after / before decoupling [m/s²]</h2><p>After: "
