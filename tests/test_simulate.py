@@ -493,6 +493,23 @@ def test_files_keep_the_attributes(tmp_path, name):
         Response(response.time, ["heave_acc"], response.values, {"bad": object()}).to_csv(path)
 
 
+def test_a_response_refuses_a_time_base_its_fs_would_misread(tmp_path):
+    # fs (which every metric takes) is 1 / the first step: a record with a 2 ms gap after
+    # 1 ms steps had been taken as 1 kHz throughout, and decreasing times gave fs = inf.
+    time = np.array([0.0, 0.001, 0.002, 0.004, 0.005, 0.006])
+    with pytest.raises(InputError, match=r"time step 0.002 s after t = 0.002 s \(sample 4\)"):
+        Response(time, ["seat_acc"], np.zeros((1, 1, 6)))
+    with pytest.raises(InputError, match="uniform steps"):
+        Response(np.arange(5)[::-1] * 0.1, ["seat_acc"], np.zeros((1, 1, 5)))
+    path = tmp_path / "measured.csv"
+    path.write_text("time,seat_acc\n" + "".join(f"{t},0\n" for t in time))
+    with pytest.raises(InputError, match=r"measured.csv: Response: time step"):
+        Response.from_csv(path)
+    # CSV rounding of a uniform time base (7 decimals at 3 kHz: 0.03 % jitter) is accepted.
+    jittered = np.round(np.arange(30) / 3000.0, 7)
+    assert Response(jittered, ["seat_acc"], np.zeros((1, 1, 30))).fs == pytest.approx(3000, 1e-3)
+
+
 @pytest.mark.parametrize("name", ["r.csv", "r.nc"])
 def test_unwritable_output_is_an_input_error(tmp_path, name):
     response = Response(np.arange(3) * 0.1, ["heave_acc"], np.zeros((1, 1, 3)))

@@ -635,6 +635,32 @@ def channel_unit(name: str) -> str:
     return "m"
 
 
+#: Relative tolerance on a response's time step (CSV rounding), as the rig records'
+#: (``ridecast.rig.TIME_STEP_TOLERANCE``).
+TIME_STEP_TOLERANCE = 1e-3
+
+
+def _check_uniform_time(time: NDArray[np.float64]) -> None:
+    """A response's time: 1-D, finite, increasing in steps equal to within
+    :data:`TIME_STEP_TOLERANCE` of their median, since :attr:`Response.fs` (which every
+    metric takes) is read from the first step."""
+    if time.ndim != 1 or not np.all(np.isfinite(time)):
+        raise InputError("Response: time must be a 1-D array of finite times [s]")
+    if time.size < 2:
+        return
+    steps = np.diff(time)
+    median = float(np.median(steps))
+    deviation = ~(np.abs(steps - median) <= TIME_STEP_TOLERANCE * median)
+    if median <= 0 or np.any(deviation):
+        index = int(np.argmax(deviation)) if median > 0 else int(np.argmin(steps))
+        raise InputError(
+            f"Response: time step {steps[index]:.6g} s after t = {time[index]:.6g} s (sample "
+            f"{index + 2}) differs from the median step {median:.6g} s by more than "
+            f"{TIME_STEP_TOLERANCE:.1%}: the time must increase in uniform steps (the "
+            "sampling frequency fs = 1/dt is read from them); resample the record first"
+        )
+
+
 @dataclass(frozen=True, eq=False)
 class Response:
     """A labelled time response: ``values[realization, channel, time]``.
@@ -671,6 +697,7 @@ class Response:
             )
         if len(set(channels)) != len(channels):
             raise InputError("Response: channel names must be unique")
+        _check_uniform_time(time)
         object.__setattr__(self, "time", time)
         object.__setattr__(self, "values", values)
         object.__setattr__(self, "channels", channels)
@@ -825,7 +852,10 @@ class Response:
                 f"{path}: {table.shape[1]} columns of numbers but {len(header)} names in line 1"
             )
         attrs["source"] = str(path)
-        return cls(table[:, 0], header[1:], table[:, 1:].T[None], attrs)
+        try:
+            return cls(table[:, 0], header[1:], table[:, 1:].T[None], attrs)
+        except InputError as error:
+            raise InputError(f"{path}: {error}") from None
 
 
 def require_xarray() -> Any:
