@@ -463,6 +463,32 @@ def test_netcdf_from_before_the_json_copy_keeps_its_dict_attributes(tmp_path):
     assert again.attrs == {"model": "full8", "static_tire_loads": loads}
 
 
+def test_a_dataset_from_elsewhere_is_read_whatever_its_dimension_order(tmp_path):
+    # A measured record (dims (time,): no realization axis) or dims (time, realization) had
+    # been stacked as (1, n_time, n_channels) or (n_time, n_channels, n_realizations) and
+    # refused with a message about ridecast's internal shape.
+    xr = pytest.importorskip("xarray")
+    time = np.arange(4) * 0.01
+    seat = np.array([0.0, 1.0, 0.0, -1.0])
+    heave = np.arange(8.0).reshape(2, 4)
+    measured = xr.Dataset({"seat_acc": ("time", seat)}, coords={"time": time})
+    measured.to_netcdf(tmp_path / "measured.nc")
+    one = Response.from_netcdf(tmp_path / "measured.nc")
+    assert one.values.shape == (1, 1, 4) and np.array_equal(one["seat_acc"][0], seat)
+    assert one.fs == pytest.approx(100.0)
+    batch = xr.Dataset(
+        {"heave_acc": (("time", "realization"), heave.T)},
+        coords={"time": time, "realization": [0, 1]},
+    )
+    assert np.array_equal(Response.from_xarray(batch)["heave_acc"], heave)
+    with pytest.raises(InputError, match=r"variable 'x' has dims \('time', 'axis'\)"):
+        Response.from_xarray(
+            xr.Dataset({"x": (("time", "axis"), np.zeros((4, 3)))}, coords={"time": time})
+        )
+    with pytest.raises(InputError, match="no 'time' coordinate"):
+        Response.from_xarray(xr.Dataset({"x": ("sample", seat)}))
+
+
 @pytest.mark.parametrize("name", ["r.nc", "r.csv"])
 def test_files_keep_the_attributes(tmp_path, name):
     # simulate() stores the static tyre loads as a dict (the dynamic load coefficient needs

@@ -774,8 +774,25 @@ class Response:
     def from_xarray(cls, dataset) -> Response:
         """Back from :meth:`to_xarray` (or a NetCDF file opened with xarray), attributes as
         they were (from their JSON copy; a file from elsewhere keeps its own attributes)."""
+        if "time" not in dataset.variables:
+            raise InputError("Response: the dataset has no 'time' coordinate [s]")
         channels = [str(name) for name in dataset.data_vars]
-        values = np.stack([np.asarray(dataset[c].values) for c in channels], axis=1)
+        rows = []
+        for name in channels:  # (realization, time) in any order, or (time,): one record
+            variable = dataset[name]
+            dims = tuple(variable.dims)
+            if dims == ("time",):
+                rows.append(np.asarray(variable.values)[None])
+            elif sorted(dims) == ["realization", "time"]:
+                rows.append(np.asarray(variable.transpose("realization", "time").values))
+            else:
+                raise InputError(
+                    f"Response: variable {name!r} has dims {dims}; a channel's must be "
+                    "(realization, time) or (time,)"
+                )
+        if not rows:
+            raise InputError("Response: the dataset has no channel variables")
+        values = np.stack(rows, axis=1)
         attrs = dict(dataset.attrs)
         if ATTRS_KEY in attrs:
             attrs = json.loads(attrs[ATTRS_KEY])
