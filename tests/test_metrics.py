@@ -458,6 +458,22 @@ def test_ride_summary_comfort_caveats():
     assert short["seat_mtvv"] is None
 
 
+def test_ride_summary_says_when_a_w_alone_underestimates_a_shock():
+    # 20 s of a 1 m/s^2, 4 Hz sine with one 0.5 s burst 8 times as strong (a bump): a_w 1.07
+    # m/s^2 ("uncomfortable") had been given without a word, though ISO 2631-1 6.3.3 says
+    # a_w underestimates a signal with VDV / (a_w T^1/4) above 1.75 (here 2.14; crest factor
+    # 7.43, MTVV 3.72 m/s^2, VDV 4.83 m/s^1.75).
+    seat = _sine(1.0, 4.0, 20.0)
+    seat[10000:10500] *= 8.0
+    with pytest.warns(RidecastWarning, match=r"impulsive \(crest factor 7.43.*T\^1/4\) 2.14"):
+        comfort = metrics.ride_summary({"seat_acc": np.stack([seat, seat[::-1]])}, FS)["comfort"]
+    assert comfort["seat_vdv"][0] / (comfort["seat_weighted_rms"][0] * 20.0**0.25) > 1.75
+    # Stationary vibration (Gaussian: VDV / (a_w T^1/4) = 3^(1/4) = 1.32), crest factor
+    # 3.7-4.1: no warning (the pytest configuration turns one into an error).
+    noise = np.random.default_rng(2).normal(0.0, 1.0, (3, 20000))
+    metrics.ride_summary({"seat_acc": noise}, FS)
+
+
 def test_ride_summary_batched_and_without_seat():
     rng = np.random.default_rng(4)
     channels = {"seat_acc": rng.normal(size=(2, 3000)), "heave_acc": rng.normal(size=(2, 3000))}

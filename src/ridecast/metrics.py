@@ -61,11 +61,13 @@ from ridecast.errors import InputError, RidecastWarning
 __all__ = [
     "COMFORT_REACTIONS",
     "COMFORT_SEAT_MULTIPLIERS",
+    "CREST_FACTOR_LIMIT",
     "FILTER_RATE_FACTOR",
     "HEALTH_SEAT_MULTIPLIERS",
     "LIFT_OFF_WARNING",
     "NOT_COMFORT_WEIGHTINGS",
     "SETTLING_CYCLES",
+    "VDV_RATIO_LIMIT",
     "VIBRATION_FREE",
     "WEIGHTINGS",
     "WeightingMethod",
@@ -1048,7 +1050,10 @@ def ride_summary(
         in any realisation),
         and when the seat record is shorter than one period of the weighting's lower band
         limit f1 (2.5 s for Wk), over which a_w and the reaction miss the lowest part of
-        the band (0.5 s of a class C road at 20 m/s: a_w 0.30 against 0.46 m/s^2 over 10 s).
+        the band (0.5 s of a class C road at 20 m/s: a_w 0.30 against 0.46 m/s^2 over 10 s),
+        and when the weighted seat signal is too impulsive for a_w alone (crest factor above
+        :data:`CREST_FACTOR_LIMIT` or VDV / (a_w T^(1/4)) above :data:`VDV_RATIO_LIMIT`,
+        ISO 2631-1:1997 6.2.1 and 6.3.3): a bump, a pothole.
     """
     fs = _check_fs(fs)
     data = {name: _as_signal(values, name) for name, values in channels.items()}
@@ -1092,21 +1097,23 @@ def ride_summary(
                 RidecastWarning,
                 stacklevel=2,
             )
+        dose = _vdv(weighted, fs)
+        mtvv_value = (
+            np.max(running_rms(weighted, fs, 1.0), axis=-1)
+            if weighted.shape[-1] >= round(fs)
+            else None
+        )
+        vibrating = a_w > VIBRATION_FREE * _rms(data[seat_channel])
+        crest = np.where(vibrating, _crest_factor(_peak(weighted), a_w), np.nan)
+        ratio = np.divide(dose, a_w * duration**0.25, out=np.zeros(np.shape(a_w)), where=vibrating)
+        _warn_if_basic_method_underestimates(seat_channel, crest, ratio)
         summary["comfort"] = {
             "weighting": seat_weighting,
             "weighting_method": resolve_method(seat_weighting, fs),
             "seat_weighted_rms": _plain(a_w),
-            "seat_vdv": _plain(_vdv(weighted, fs)),
-            "seat_mtvv": _plain(np.max(running_rms(weighted, fs, 1.0), axis=-1))
-            if weighted.shape[-1] >= round(fs)
-            else None,
-            "seat_crest_factor": _plain_or_none(
-                np.where(
-                    a_w > VIBRATION_FREE * _rms(data[seat_channel]),
-                    _crest_factor(_peak(weighted), a_w),
-                    np.nan,
-                )
-            ),
+            "seat_vdv": _plain(dose),
+            "seat_mtvv": None if mtvv_value is None else _plain(mtvv_value),
+            "seat_crest_factor": _plain_or_none(crest),
             "reaction": reactions,
         }
     lifting: dict[str, float] = {}
@@ -1137,6 +1144,36 @@ def ride_summary(
         note = f"the largest of {runs} realisations" if runs > 1 else ""
         warnings.warn(lift_off_warning(lifting, note=note), RidecastWarning, stacklevel=2)
     return summary
+
+
+#: ISO 2631-1:1997, 6.2.1: the basic method (a_w) is normally sufficient for weighted
+#: signals of crest factor up to 9; 6.3.3: the additional methods matter where VDV / (a_w
+#: T^(1/4)) exceeds 1.75 (it is the weighted signal's kurtosis to the power 1/4: 1.32 for
+#: Gaussian vibration). The standard's other ratio, MTVV / a_w > 1.5, is not used: on a
+#: stationary random road it grows with the record's length (wu2020's seat on a class C road
+#: at 20 m/s: 1.24-1.57 over 10 s), so it would flag ordinary runs.
+CREST_FACTOR_LIMIT = 9.0
+VDV_RATIO_LIMIT = 1.75
+
+
+def _warn_if_basic_method_underestimates(
+    channel: str, crest: NDArray[np.float64], vdv_ratio: NDArray[np.float64]
+) -> None:
+    """Warn where a weighted record is too impulsive for a_w alone (ISO 2631-1, 6.2.1 and
+    6.3.3): crest factor above :data:`CREST_FACTOR_LIMIT` or VDV / (a_w T^(1/4)) above
+    :data:`VDV_RATIO_LIMIT` in any realisation (the largest of each is said)."""
+    crest_max = float(np.nanmax(crest, initial=0.0))
+    ratio_max = float(np.max(vdv_ratio, initial=0.0))
+    if crest_max > CREST_FACTOR_LIMIT or ratio_max > VDV_RATIO_LIMIT:
+        warnings.warn(
+            f"{channel}: the weighted signal is impulsive (crest factor {crest_max:.3g}, "
+            f"limit {CREST_FACTOR_LIMIT:g}; VDV / (a_w T^1/4) {ratio_max:.3g}, limit "
+            f"{VDV_RATIO_LIMIT:g}): ISO 2631-1 6.2.1 and 6.3.3 say a_w (and the comfort "
+            "reaction read from it) may underestimate such vibration; judge it by the VDV "
+            "and MTVV as well",
+            RidecastWarning,
+            stacklevel=3,
+        )
 
 
 def lift_off_warning(fractions: Mapping[str, float], prefix: str = "", note: str = "") -> str:
