@@ -355,3 +355,21 @@ def test_netcdf_without_xarray_fails_before_the_run(tmp_path, monkeypatch, capsy
     monkeypatch.setattr(ridecast.road, "road_wheel_inputs", lambda *a, **k: pytest.fail("ran"))
     assert run(["--road", "iso8608:C", "--out", str(tmp_path / "r.nc")]) == 2
     assert "ridecast[io]" in capsys.readouterr().err
+
+
+def test_a_quarter_car_run_records_its_corner_and_sprung_mass(capsys):
+    # simulate's header, its JSON "run" block and modes --json had said "quarter" only: a
+    # --sprung-mass 300 run could not be told from (or repeated as) the 341 kg default.
+    argv = ["--model", "quarter", "--corner", "rear_left", "--sprung-mass", "300",
+            "--road", "iso8608:C", "--duration", "0.5", "--dt", "0.002"]  # fmt: skip
+    assert run(argv) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("wu2020: quarter (rear_left, sprung mass 300 kg) on iso8608:C")
+    assert run([*argv, "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)["run"]
+    assert record["corner"] == "rear_left" and record["sprung_mass"] == 300.0
+    assert run(["--model", "full7", *argv[6:], "--json"]) == 0
+    assert "sprung_mass" not in json.loads(capsys.readouterr().out)["run"]
+    assert main(["modes", *argv[:6], "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document["corner"] == "rear_left" and document["sprung_mass"] == 300.0

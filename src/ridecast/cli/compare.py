@@ -199,6 +199,7 @@ def actuator_note(names: list[str], kinds: list[str]) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     from ridecast.cli.options import (
         build_model,
+        model_text,
         road_inputs,
         run_description,
         warn_unused_lateral,
@@ -242,11 +243,6 @@ def run(args: argparse.Namespace) -> int:
         text = lift_off_warning(lifting, "under ", note)
         print_warning("compare", text)
     run_info = run_description(args, model, inputs.time, inputs.dt, inputs.n_realizations or 1)
-    model_text = run_info["model"]
-    if model.name == "quarter":  # the corner and mass: without them the run is not repeatable
-        run_info["corner"] = model.corners[0]
-        run_info["sprung_mass"] = float(model.sprung_mass)
-        model_text += f" ({run_info['corner']}, sprung mass {run_info['sprung_mass']:.4g} kg)"
     if args.json:
         rows = {}
         for key, (label, unit) in COMPARISON_ROWS.items():
@@ -270,7 +266,7 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(document, indent=2))
         return 0
     print(
-        f"{run_info['vehicle']}: {model_text} on {run_info['road']} at "
+        f"{run_info['vehicle']}: {model_text(run_info)} on {run_info['road']} at "
         f"{run_info['speed']:g} m/s, {run_info['duration']:g} s, dt {run_info['dt']:g} s, "
         f"{run_info['realizations']} realisation(s)"
         + (" (means)" if run_info["realizations"] > 1 else "")

@@ -254,10 +254,11 @@ def run_description(
 ) -> dict[str, Any]:
     """The ``run`` block of a command's JSON: ridecast's version, vehicle (name and source:
     preset or absolute file path), model, road, seed, speed, duration [s], dt [s],
-    realisations."""
+    realisations; for a quarter car also its ``corner`` and ``sprung_mass`` [kg], without
+    which the run is not repeatable (``--sprung-mass`` overrides the corner mass)."""
     from ridecast import __version__
 
-    return {
+    run = {
         "ridecast": __version__,
         "vehicle": model.vehicle.name,
         "vehicle_source": model.vehicle.source,
@@ -269,3 +270,15 @@ def run_description(
         "dt": dt,
         "realizations": realizations,
     }
+    if model.name == "quarter":
+        run["corner"] = model.corners[0]
+        run["sprung_mass"] = float(model.sprung_mass)
+    return run
+
+
+def model_text(run: dict[str, Any]) -> str:
+    """The model as a command's text header names it: ``full8``, or for a quarter car
+    ``quarter (rear_left, sprung mass 300 kg)`` (from a :func:`run_description` block)."""
+    if "sprung_mass" not in run:
+        return run["model"]
+    return f"{run['model']} ({run['corner']}, sprung mass {run['sprung_mass']:.4g} kg)"

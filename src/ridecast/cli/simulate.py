@@ -13,6 +13,7 @@ from ridecast.cli.options import (
     add_vehicle_option,
     build_model,
     check_road_options,
+    model_text,
     print_warning,
     road_inputs,
     run_description,
@@ -238,7 +239,7 @@ def _print_table(document: dict[str, Any], response: Any) -> None:
 
     run = document["run"]
     print(
-        f"{run['vehicle']}: {run['model']} on {run['road']} at {run['speed']:g} m/s, "
+        f"{run['vehicle']}: {model_text(run)} on {run['road']} at {run['speed']:g} m/s, "
         f"{run['duration']:g} s, dt {run['dt']:g} s, {run['realizations']} realisation(s)"
     )
     batched = run["realizations"] > 1
