@@ -1,4 +1,4 @@
-"""Checks of user values shared by the modules: numbers given as arrays.
+"""Checks of user values shared by the modules: numbers given as arrays, time bases.
 
 Each turns a value numpy would take silently (text such as ``"1.5"``, True/False, a complex
 number whose imaginary part it would drop) or fail on with its own error (a ragged list)
@@ -47,3 +47,18 @@ def real_array(values: ArrayLike, field: str, what: str = "numbers") -> NDArray[
         return array.astype(float, copy=False)
     except (TypeError, ValueError):
         raise InputError(f"{field} = {show(values)}: must be {what}") from None
+
+
+#: Relative tolerance on the time step of a "uniform" time base (CSV rounding): rig records
+#: and responses read from files.
+TIME_STEP_TOLERANCE = 1e-3
+
+
+def uneven_step(time: NDArray[np.float64]) -> tuple[float, int | None]:
+    """The median step of ``time`` (1-D, >= 2 samples) [s] and the index of its first step
+    that differs from the median by more than :data:`TIME_STEP_TOLERANCE` (NaN steps
+    included), or None if there is none."""
+    steps = np.diff(time)
+    median = float(np.median(steps))
+    deviation = ~(np.abs(steps - median) <= TIME_STEP_TOLERANCE * abs(median))
+    return median, (int(np.argmax(deviation)) if np.any(deviation) else None)

@@ -72,6 +72,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ridecast.checks import TIME_STEP_TOLERANCE, uneven_step
 from ridecast.errors import InputError
 from ridecast.files import wrong_delimiter
 from ridecast.names import RIG_SAMPLE_INTERVAL
@@ -96,9 +97,6 @@ UNITS: dict[str, dict[str, float]] = {
     "suspension_force": {"N": 1.0, "kN": 1e3},
 }
 SI_UNITS = {column: next(iter(units)) for column, units in UNITS.items()}
-
-#: Relative tolerance on the time step for a "uniform" time base (CSV rounding).
-TIME_STEP_TOLERANCE = 1e-3
 
 #: At most this many problems are listed for one rig directory.
 MAX_REPORTED_PROBLEMS = 25
@@ -695,13 +693,11 @@ def _common_time_base(
     for corner in CORNERS:
         time = parsed[corner][1]["time"]
         name = parsed[corner][0]["file"]
-        steps = np.diff(time)
-        median = float(np.median(steps))
-        deviation = np.abs(steps - median) > TIME_STEP_TOLERANCE * median
-        if np.any(deviation):
-            index = int(np.argmax(deviation))
+        median, index = uneven_step(time)
+        if index is not None:
+            step = time[index + 1] - time[index]
             problems.append(
-                f"{name}, column time: step {steps[index]:.6g} s after t = {time[index]:.6g} s "
+                f"{name}, column time: step {step:.6g} s after t = {time[index]:.6g} s "
                 f"(sample {index + 2}) differs from the median step {median:.6g} s by more than "
                 f"{TIME_STEP_TOLERANCE:.1%}: the time base must be uniform (or read with "
                 "resample=True / --resample)"

@@ -79,7 +79,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
-from ridecast.checks import real_array
+from ridecast.checks import TIME_STEP_TOLERANCE, real_array, uneven_step
 from ridecast.errors import InputError, RidecastWarning, user_stacklevel
 
 HOLDS = ("foh", "zoh")
@@ -635,29 +635,24 @@ def channel_unit(name: str) -> str:
     return "m"
 
 
-#: Relative tolerance on a response's time step (CSV rounding), as the rig records'
-#: (``ridecast.rig.TIME_STEP_TOLERANCE``).
-TIME_STEP_TOLERANCE = 1e-3
-
-
 def _check_uniform_time(time: NDArray[np.float64]) -> None:
     """A response's time: 1-D, finite, increasing in steps equal to within
-    :data:`TIME_STEP_TOLERANCE` of their median, since :attr:`Response.fs` (which every
-    metric takes) is read from the first step."""
+    :data:`ridecast.checks.TIME_STEP_TOLERANCE` of their median, since :attr:`Response.fs`
+    (which every metric takes) is read from the first step."""
     if time.ndim != 1 or not np.all(np.isfinite(time)):
         raise InputError("Response: time must be a 1-D array of finite times [s]")
     if time.size < 2:
         return
-    steps = np.diff(time)
-    median = float(np.median(steps))
-    deviation = ~(np.abs(steps - median) <= TIME_STEP_TOLERANCE * median)
-    if median <= 0 or np.any(deviation):
-        index = int(np.argmax(deviation)) if median > 0 else int(np.argmin(steps))
+    median, index = uneven_step(time)
+    if median <= 0 or index is not None:
+        if index is None:
+            index = int(np.argmin(np.diff(time)))
         raise InputError(
-            f"Response: time step {steps[index]:.6g} s after t = {time[index]:.6g} s (sample "
-            f"{index + 2}) differs from the median step {median:.6g} s by more than "
-            f"{TIME_STEP_TOLERANCE:.1%}: the time must increase in uniform steps (the "
-            "sampling frequency fs = 1/dt is read from them); resample the record first"
+            f"Response: time step {time[index + 1] - time[index]:.6g} s after t = "
+            f"{time[index]:.6g} s (sample {index + 2}) differs from the median step "
+            f"{median:.6g} s by more than {TIME_STEP_TOLERANCE:.1%}: the time must increase "
+            "in uniform steps (the sampling frequency fs = 1/dt is read from them); resample "
+            "the record first"
         )
 
 
