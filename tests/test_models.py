@@ -362,7 +362,7 @@ def test_static_loads_follow_lever_rule_without_seat(asymmetric_vehicle):
     assert front == pytest.approx(expected * models.GRAVITY, rel=1e-12)
 
 
-@pytest.mark.parametrize("heights", [(0.1, 0.12), (0.0, 0.3)])
+@pytest.mark.parametrize("heights", [(0.1, 0.12), (0.0, 0.3), (-0.05, 0.12)])
 def test_full14_lateral_force_is_carried_to_the_ground_in_moment_balance(
     asymmetric_vehicle, monkeypatch, heights
 ):

@@ -180,7 +180,12 @@ BAD_FILES = {
         ("roll_center_height = 0.1", "roll_center_height = 0.9"),
         "corners.front.roll_center_height = 0.9: must be <= body.cg_height",
     ),
-    "no name": (('name = "example"', ""), "name = None: must be a non-empty string"),
+    "no name": (('name = "example"', ""), "name: missing (a non-empty string"),
+    "empty name": (('name = "example"', 'name = " "'), "name = ' ': must be a non-empty string"),
+    "roll centre far below ground": (
+        ("roll_center_height = 0.1", "roll_center_height = -0.5"),
+        "corners.front.roll_center_height = -0.5: must be >= -0.3 (at most 0.3 m below",
+    ),
     # Magnitudes beyond any road vehicle: the arithmetic overflowed (0 Hz modes, NaN %).
     "absurd spring": (
         ("spring_stiffness = 20000.0", "spring_stiffness = 1e308"),
@@ -472,3 +477,16 @@ def test_impossible_inertias_are_said_by_the_vehicles_command(wu2020, capsys):
     assert capsys.readouterr().err == f"ridecast vehicles: warning: {warning}\n"
     assert main(["vehicles", "mpe2023"]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_a_roll_centre_below_the_ground_is_a_vehicle(tmp_path):
+    """Some strut suspensions (lowered cars) have their roll centre below the ground: such a
+    file loads and builds the 14-DOF car (it had been refused: must be >= 0). The models'
+    moment balance with a negative height is tested in test_models.py."""
+    from ridecast import models
+
+    vehicle = loads_vehicle(
+        ISSUE_SCHEMA.replace("roll_center_height = 0.1", "roll_center_height = -0.02", 1)
+    )
+    assert vehicle.corners["front_left"].roll_center_height == -0.02
+    assert models.full14(vehicle).n_dofs == 14

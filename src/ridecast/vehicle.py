@@ -126,7 +126,8 @@ class Corner:
     suspension_lateral_stiffness : lateral stiffness of the linkage, body to wheel. [N/m]
     suspension_lateral_damping : lateral damping of the linkage. [N s/m]
     roll_center_height : height above ground of the roll centre, on the car's centreline,
-        through which the lateral link forces reach the body (14-DOF model). [m]
+        through which the lateral link forces reach the body (14-DOF model); negative below
+        the ground, down to :data:`LOWEST_ROLL_CENTER`. [m]
     tire_lateral_damping : tyre lateral damping (14-DOF model); a rolling tyre resists
         sideways motion through its slip angle like a damper of about C_alpha / v (cornering
         stiffness over speed: 60 kN/rad at 20 m/s gives 3 kN s/m). [N s/m]
@@ -269,6 +270,9 @@ def check_corner(corner: str) -> str:
 
 _POSITIVE = (lambda v: v > 0, "must be > 0")
 _NON_NEGATIVE = (lambda v: v >= 0, "must be >= 0")
+#: Lowest roll-centre height: a roll centre may lie below the ground (some strut
+#: suspensions, lowered cars), by less than a wheel's radius. [m]
+LOWEST_ROLL_CENTER = -0.3
 
 _BODY_RULES = {name: _POSITIVE for name in (f.name for f in dataclasses.fields(Body))}
 _SEAT_RULES = {
@@ -287,7 +291,10 @@ _CORNER_RULES = {
     "tire_lateral_stiffness": _POSITIVE,
     "suspension_lateral_stiffness": _POSITIVE,
     "suspension_lateral_damping": _NON_NEGATIVE,
-    "roll_center_height": _NON_NEGATIVE,
+    "roll_center_height": (
+        lambda v: v >= LOWEST_ROLL_CENTER,
+        f"must be >= {LOWEST_ROLL_CENTER:g} (at most {-LOWEST_ROLL_CENTER:g} m below the ground)",
+    ),
     "tire_lateral_damping": _NON_NEGATIVE,
 }
 _CORNER_REQUIRED = ("unsprung_mass", "spring_stiffness", "damping", "tire_stiffness")
@@ -359,7 +366,9 @@ def _check_text(name: Any, description: Any) -> list[str]:
     """The rules of the name (a non-empty string) and the description (a string); neither may
     hold a lone surrogate, which no UTF-8 file can carry."""
     problems = []
-    if not isinstance(name, str) or not name.strip():
+    if name is None:
+        problems.append('name: missing (a non-empty string, e.g. name = "my car")')
+    elif not isinstance(name, str) or not name.strip():
         problems.append(f"name = {name!r}: must be a non-empty string")
     if not isinstance(description, str):
         problems.append(f"description = {description!r}: must be a string")
