@@ -450,6 +450,9 @@ def test_ride_summary_comfort_caveats():
     # white noise had been "not uncomfortable").
     comfort = metrics.ride_summary({"seat_acc": noise}, FS, seat_weighting="Wf")["comfort"]
     assert comfort["reaction"] is None and comfort["seat_weighted_rms"] > 0.0
+    # Nor is We's: rotational, rad/s^2 (0.14 rad/s^2 had read "not uncomfortable").
+    comfort = metrics.ride_summary({"seat_acc": noise}, FS, seat_weighting="We")["comfort"]
+    assert comfort["reaction"] is None and comfort["seat_weighted_rms"] > 0.0
     assert metrics.ride_summary({"seat_acc": noise}, FS)["comfort"]["reaction"] is not None
     # Shorter than one period of Wk's 0.4 Hz band limit: said; shorter than the 1 s
     # running window: no MTVV.

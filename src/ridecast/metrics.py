@@ -991,8 +991,10 @@ LIFT_OFF_WARNING = 0.01
 
 
 #: Weightings whose a_w is not read on the comfort scale of ISO 2631-1 Annex C: Wf weights
-#: for motion sickness (Annex D), whose dose is a different measure.
-NOT_COMFORT_WEIGHTINGS = frozenset({"Wf"})
+#: for motion sickness (Annex D), whose dose is a different measure; We weights rotational
+#: vibration, whose a_w [rad/s^2] enters the comfort scale only through the vibration total
+#: value's multipliers [m/rad] (:func:`vibration_total_value`), not alone.
+NOT_COMFORT_WEIGHTINGS = frozenset({"Wf", "We"})
 
 
 #: A weighted RMS at most this fraction of the unweighted signal's RMS is rounding left by
