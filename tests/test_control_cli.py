@@ -92,6 +92,9 @@ def test_compare_table_and_errors(capsys):
     assert status == 0
     assert "passive" in out and "lqr" in out and "suspension travel RMS" in out
     assert "roll acceleration" not in out  # the half car has no roll: row left out
+    # The laws in an engineer's words, as simulate --controller and the report say them
+    # (the list had printed each law's repr; the repr stays in --json).
+    assert "  1. passive: passive: F = 0 (no control force)" in out and "LQR(" not in out
     with pytest.raises(InputError, match="unknown name 'skyhok'"):
         _run(["compare", "--road", "iso8608:C", "--controllers", "skyhok"], capsys)
 

@@ -286,5 +286,5 @@ def run(args: argparse.Namespace) -> int:
         print(line)
     print("controllers:")
     for i, spec in enumerate(specs, 1):
-        print(f"  {i}. {spec}: {controllers[spec]!r}")
+        print(f"  {i}. {spec}: {controllers[spec].describe()}")
     return 0
