@@ -784,6 +784,38 @@ def test_consistency_warnings_on_the_units_of_travel(paper_car_case):
     assert fc.consistency_warnings(records, vehicle) == []
 
 
+def test_consistency_warnings_on_the_unit_of_one_accelerometer(paper_car_case):
+    # One corner's sprung accelerometer in g, read as m/s^2 (the units table's default), on a
+    # rig without a suspension_force column: the travel is then 1.2-1.3 times the second
+    # integral of sprung_acc - unsprung_acc and still correlated with it (0.5-0.8), so no
+    # word was said, and the paper and forces forecasts came out 43 % off in heave. The fit
+    # s = a I(z_s'') - b I(z_u'') gives a = 9.8 (b = 1.0): said, naming the accelerometer.
+    # The unsprung one likewise; 10 % noise on every channel leaves both scales within 2.
+    vehicle, records, _ = paper_car_case
+    g = 9.80665
+    sprung_in_g = dataclasses.replace(
+        records.corners["front_left"],
+        sprung_acc=records.corners["front_left"].sprung_acc / g,
+        suspension_force=None,
+    )
+    unsprung_in_g = dataclasses.replace(
+        records.corners["rear_right"], unsprung_acc=records.corners["rear_right"].unsprung_acc / g
+    )
+    changed = dataclasses.replace(
+        records,
+        corners={**records.corners, "front_left": sprung_in_g, "rear_right": unsprung_in_g},
+    )
+    warnings = fc.consistency_warnings(changed, vehicle)
+    assert len(warnings) == 2, warnings
+    assert warnings[0].startswith("front_left: the travel is the second integral")
+    assert "only with sprung_acc multiplied by 9.8" in warnings[0]
+    assert "unsprung_acc multiplied" not in warnings[0]
+    assert warnings[1].startswith("rear_right: the travel is the second integral")
+    assert "only with unsprung_acc multiplied by 9.9" in warnings[1]
+    noisy = rig.add_measurement_noise(records, 0.1, seed=1)
+    assert not [w for w in fc.consistency_warnings(noisy, vehicle) if "the travel" in w]
+
+
 def test_forecast_takes_the_vehicle_rig_toml_names(paper_car_case, tmp_path):
     # Without --vehicle the forecast was for wu2020 whatever rig.toml said: a rig of mpe2023
     # came out 74-84 % off with exit status 0, and a rig of an edited copy of wu2020 (same

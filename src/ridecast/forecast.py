@@ -302,27 +302,42 @@ def _band_pass(time: NDArray, band: tuple[float, float]) -> tuple[NDArray | None
 
 
 def _kinematic_check(
-    time: NDArray, travel: NDArray, relative_acc: NDArray
-) -> tuple[float, float] | None:
-    """RMS of s over RMS of the second integral of z_s'' - z_u'', and their correlation,
-    both band-passed to :data:`KINEMATIC_CHECK_BAND` (s = z_s - z_u, so 1 and 1 for a
-    consistent record; integrating the accelerations, not differentiating the travel, keeps
-    the noise down); None when the record cannot tell."""
+    time: NDArray, travel: NDArray, sprung_acc: NDArray, unsprung_acc: NDArray
+) -> tuple[float, float, float, float] | None:
+    """RMS of s over RMS of the second integral of z_s'' - z_u'', their correlation, and the
+    scales a, b of the least-squares fit s = a I(z_s'') - b I(z_u'') (I the second
+    integral), all band-passed to :data:`KINEMATIC_CHECK_BAND` (s = z_s - z_u, so 1, 1, 1 and
+    1 for a consistent record; integrating the accelerations, not differentiating the travel,
+    keeps the noise down); None when the record cannot tell.
+
+    The scales tell a unit slip of one accelerometer, which the ratio and the correlation do
+    not: with one corner's sprung_acc in g read as m/s^2, the ratio of the paper's car is
+    1.2-1.5 and the correlation 0.3-0.9 (20 % noise on every channel gives 0.7), but a is 9.8
+    (b 1.0); with 20 % noise on every channel a and b stay within 0.56-1.37."""
     from scipy import signal
     from scipy.interpolate import CubicSpline
 
     sections, high = _band_pass(time, KINEMATIC_CHECK_BAND)
     if sections is None or high <= 2.0 * KINEMATIC_CHECK_BAND[0] or time.size < 100:
         return None
-    integrated = CubicSpline(time, relative_acc).antiderivative(2)(time)
+    sprung = CubicSpline(time, sprung_acc).antiderivative(2)(time)
+    unsprung = CubicSpline(time, unsprung_acc).antiderivative(2)(time)
     measured = signal.sosfiltfilt(sections, travel)
-    integrated = signal.sosfiltfilt(sections, integrated)
+    sprung, unsprung = signal.sosfiltfilt(sections, np.vstack([sprung, unsprung]), axis=1)
+    integrated = sprung - unsprung
     rms_integrated = float(np.sqrt(np.mean(integrated**2)))
     rms_measured = float(np.sqrt(np.mean(measured**2)))
     if rms_integrated == 0.0 or rms_measured == 0.0:
         return None
     correlation = float(np.mean(measured * integrated)) / (rms_measured * rms_integrated)
-    return rms_measured / rms_integrated, correlation
+    design = np.column_stack([sprung, -unsprung])
+    scale = np.linalg.norm(design, axis=0)
+    if np.any(scale == 0.0):
+        a = b = 1.0
+    else:
+        solution, *_ = np.linalg.lstsq(design / scale, measured, rcond=None)
+        a, b = (float(value) for value in solution / scale)
+    return rms_measured / rms_integrated, correlation, a, b
 
 
 def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
@@ -346,7 +361,9 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
       :data:`KINEMATIC_CHECK_RATIO` in :data:`KINEMATIC_CHECK_BAND` (checked on records
       of at least :data:`MIN_RECORD_DURATION`), a unit slip (travel in
       mm read as m gives 1000; it made the assembly forecast 140 times too small, silently),
-      or are anti-correlated, a flipped travel sign;
+      or are anti-correlated, a flipped travel sign, or match only with one acceleration
+      scaled by more than that factor (one accelerometer in g read as m/s^2: the paper
+      and forces methods had been 43 % off in heave without a word);
     - a sample rate below :data:`MIN_SAMPLE_RATE` (or time in ms read as s);
     - a record shorter than :data:`MIN_RECORD_DURATION` (or time in s declared as ms);
     - an acceleration whose mean exceeds :data:`ACCELERATION_OFFSET_RATIO` of its RMS about
@@ -449,11 +466,16 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
                     "forces methods take it as body motion)"
                 )
         check = (  # its band starts at 1 Hz: not in a record too short (said above)
-            _kinematic_check(records.time, record.travel, record.sprung_acc - record.unsprung_acc)
+            _kinematic_check(records.time, record.travel, record.sprung_acc, record.unsprung_acc)
             if length >= MIN_RECORD_DURATION
             else None
         )
-        ratio, correlation = check if check is not None else (1.0, 1.0)
+        ratio, correlation, *scales = check if check is not None else (1.0, 1.0, 1.0, 1.0)
+        off = {
+            name: value
+            for name, value in zip(("sprung_acc", "unsprung_acc"), scales, strict=True)
+            if not 1 / KINEMATIC_CHECK_RATIO <= value <= KINEMATIC_CHECK_RATIO
+        }
         if correlation < 0:
             warnings.append(
                 f"{corner}: the travel is anti-correlated with the second integral of "
@@ -466,6 +488,14 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
                 "- unsprung_acc, which it equals (travel = z_s - z_u): are the units of travel "
                 "and of the accelerations right? (travel in mm read as m gives 1000, both "
                 "accelerations in g read as m/s^2 9.81)"
+            )
+        elif off:
+            warnings.append(
+                f"{corner}: the travel is the second integral of sprung_acc - unsprung_acc "
+                "(travel = z_s - z_u) only with "
+                + " and ".join(f"{name} multiplied by {value:.3g}" for name, value in off.items())
+                + f": is the unit of {' and '.join(off)} right? (an acceleration in g read as "
+                f'm/s^2 gives 9.81: declare it "g" under [corners.{corner}.units])'
             )
         if record.suspension_force is None:
             continue
