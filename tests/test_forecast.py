@@ -276,15 +276,19 @@ def test_suspension_fit_is_not_biased_by_noise_on_the_travel(paper_car_case):
 def test_suspension_fit_needs_two_body_mode_periods(paper_car_case):
     # 3 samples (0.01 s) gave springs 7-29 times off and a printed forecast, 4 samples an error
     # blaming the sign conventions. The fit needs SUSPENSION_FIT_MIN_DURATION = 2 s (two
-    # periods of a 1 Hz body mode); exactly 2 s (401 samples at 200 Hz) is taken, and
-    # noise-free identifies k and c to 1e-3 (measured 3e-5 and 1e-4, as over 6 s).
+    # periods of a 1 Hz body mode); exactly 2 s (400 samples at 200 Hz: n samples of dt last
+    # n dt, as consistency_warnings counts a record) is taken, and noise-free identifies k
+    # and c to 1e-3 (measured 3e-5 and 1e-4, as over 6 s). 400 samples had been refused as
+    # "2 s (400 samples) is too short ... it needs 2 s" (their span, 1.995 s, taken).
     vehicle, records, _ = paper_car_case
     record = records.corners["front_left"]
     spec = vehicle.corners["front_left"]
-    for n in (3, 4, 400):
+    for n in (3, 4, 399):
         with pytest.raises(InputError, match=r"too short to identify the suspension.* 2 s"):
             fc.identify_corner(records.time[:n], record.travel[:n], record.force()[:n])
-    fit = fc.identify_corner(records.time[:401], record.travel[:401], record.force()[:401])
+    with pytest.raises(InputError, match=r"1\.995 s \(399 samples\) is too short"):
+        fc.identify_corner(records.time[:399], record.travel[:399], record.force()[:399])
+    fit = fc.identify_corner(records.time[:400], record.travel[:400], record.force()[:400])
     assert fit["spring_stiffness"] == pytest.approx(spec.spring_stiffness, rel=1e-3)
     assert fit["damping"] == pytest.approx(spec.damping, rel=1e-3)
     short = dataclasses.replace(
@@ -302,7 +306,7 @@ def test_suspension_fit_needs_two_body_mode_periods(paper_car_case):
             for c, r in records.corners.items()
         },
     )
-    with pytest.raises(InputError, match=r"0\.01 s \(3 samples\) is too short"):
+    with pytest.raises(InputError, match=r"0\.015 s \(3 samples\) is too short"):
         fc.forecast(short, vehicle, "assembly")
 
 
@@ -406,6 +410,14 @@ def test_tyre_damping_a_slow_rig_and_a_short_record(paper_car_case):
             record.travel[every],
             record.force()[every],
         )
+    # 10 periods of 3 Hz, 3.333 s, are 667 samples at 200 Hz (n samples of dt last n dt, as
+    # identify_corner counts them); 667 had been refused as "3.33 s is too short ... it needs
+    # 3.33 s" (their span, 3.33 s, taken), 666 now read "3.33 s ... needs 3.333 s".
+    parts = ("road", "sprung_acc", "travel")
+    args = [records.time] + [getattr(record, name) for name in parts] + [record.force()]
+    with pytest.raises(InputError, match=r"3\.33 s is too short .* it needs 3\.333 s"):
+        fc.identify_tire(*(values[:666] for values in args))
+    fc.identify_tire(*(values[:667] for values in args))
     # A 3 s record is too short for the fit: the vehicle file's tyre, with a warning.
     short = road_wheel_inputs(vehicle, 20.0, 3.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=2)
     result = fc.forecast(rig.virtual_rig_from_inputs(vehicle, short), vehicle, "assembly")

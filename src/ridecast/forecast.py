@@ -720,10 +720,13 @@ def identify_corner(
     5 % noise on every channel, c 0.4 % low on average over noise seeds (without the band: 18 %
     low, 1427 for 1800 N s/m on the front left).
     """
-    duration = float(time[-1] - time[0])
+    # n samples of dt last n dt (as consistency_warnings and metrics count a record): a 2 s
+    # test of 400 samples at 200 Hz spans 1.995 s, and had been refused as "2 s (400
+    # samples) is too short ... it needs 2 s"
+    duration = len(time) * float(time[1] - time[0]) if len(time) > 1 else 0.0
     if duration < SUSPENSION_FIT_MIN_DURATION * (1 - 1e-9):
         raise InputError(
-            f"rig record: {duration:.3g} s ({len(time)} samples) is too short to identify the "
+            f"rig record: {duration:.4g} s ({len(time)} samples) is too short to identify the "
             f"suspension: it needs {SUSPENSION_FIT_MIN_DURATION:g} s, two periods of the body "
             "mode of a car (about 1 Hz), for the spring to be told from the damper"
         )
@@ -824,10 +827,11 @@ def identify_tire(
             f"{TIRE_FIT_MIN_UPPER / 0.3:g} Hz to resolve the wheel hop up to "
             f"{TIRE_FIT_MIN_UPPER:g} Hz)"
         )
-    if time[-1] - time[0] < TIRE_FIT_CYCLES / low:
+    duration = len(time) * float(time[1] - time[0])  # n samples of dt, as identify_corner
+    if duration < TIRE_FIT_CYCLES / low * (1 - 1e-9):
         raise InputError(
-            f"rig record: {time[-1] - time[0]:.3g} s is too short to identify the tyre (too few "
-            f"cycles: it needs {TIRE_FIT_CYCLES / low:.3g} s, {TIRE_FIT_CYCLES} periods of the "
+            f"rig record: {duration:.4g} s is too short to identify the tyre (too few "
+            f"cycles: it needs {TIRE_FIT_CYCLES / low:.4g} s, {TIRE_FIT_CYCLES} periods of the "
             f"fit band's lower edge {low:g} Hz)"
         )
     body = CubicSpline(time, sprung_acc)
