@@ -275,6 +275,20 @@ def test_resample_refuses_gaps_and_down_sampling(rig_dir):
     path.write_text("\n".join(lines[:1] + lines[1::2]) + "\n")
     with pytest.raises(InputError, match=r"front_left.csv, column time: sampled at 100 Hz, bel"):
         rig.read_rig(rig_dir, resample=True)
+    # One corner logged at twice the rate, no rate declared: the common rate is the files'
+    # median; it had been said "above rig.toml sample_rate = 200 Hz ... (declare the files'
+    # rate)", of a rig.toml without one (and declaring 400 Hz refuses the other three).
+    table = np.loadtxt(lines[2:], delimiter=",")
+    time = np.arange(0.0, table[-1, 0] + 1e-9, table[1, 0] / 2.0)
+    fast = np.column_stack([np.interp(time, table[:, 0], column) for column in table.T])
+    path.write_text("\n".join(lines[:2]) + "\n")
+    with open(path, "a") as handle:
+        np.savetxt(handle, fast, fmt="%.10g", delimiter=",")
+    with pytest.raises(InputError) as error:
+        rig.read_rig(rig_dir, resample=True)
+    message = str(error.value)
+    assert "sampled at 400 Hz, above the common 200 Hz (the median" in message
+    assert "rig.toml sample_rate" not in message and "declare the files' rate" not in message
 
 
 def test_clock_timestamps_are_read_from_the_first_sample(rig_dir, vehicle):

@@ -680,10 +680,23 @@ def _common_time_base(
                     "there)"
                 )
             if file_rate > (1.0 + RESAMPLE_RATE_TOLERANCE) * rate:
+                # Without a declared rate the common one is the files' median: there is no
+                # rig.toml value to declare otherwise (it had been named, "above rig.toml
+                # sample_rate = 200 Hz ... (declare the files' rate)", for a rig.toml without
+                # one, and declaring the fast file's rate refuses the other corners).
+                common, hint = (
+                    (f"rig.toml sample_rate = {rate:g} Hz", "declare the files' rate")
+                    if declared_rate is not None
+                    else (
+                        f"the common {rate:g} Hz (the median of the files' rates; rig.toml "
+                        "declares none)",
+                        "bring the corners to one rate with an anti-aliasing filter first",
+                    )
+                )
                 problems.append(
                     f"{settings['file']}, column time: sampled at {file_rate:.6g} Hz, above "
-                    f"rig.toml sample_rate = {rate:g} Hz: resampling down without an "
-                    "anti-aliasing filter would alias the wheel hop (declare the files' rate)"
+                    f"{common}: resampling down without an anti-aliasing filter would alias "
+                    f"the wheel hop ({hint})"
                 )
         n = math.floor((stop - start) * rate * (1 + 1e-9)) + 1
         if n < 2:
