@@ -208,6 +208,20 @@ def test_a_semicolon_separated_corner_file_is_said_in_one_line(rig_dir):
     assert "missing" not in text  # not one line per column
 
 
+def test_a_trailing_comma_is_read_as_road_files_read_it(rig_dir, records):
+    # A spreadsheet's export with a trailing comma on every line had been refused as
+    # "unknown column ''" (a road file takes it); an empty value under a column is a gap.
+    path = rig_dir / "rear_left.csv"
+    lines = path.read_text().splitlines()
+    path.write_text("\r\n".join(line + "," for line in lines) + "\r\n")
+    back = rig.read_rig(rig_dir).corners["rear_left"]
+    np.testing.assert_allclose(back.travel, records.corners["rear_left"].travel, atol=1e-12)
+    lines[5] = ",".join(lines[5].split(",")[:-1]) + ","  # suspension_force left empty
+    path.write_text("\n".join(lines) + "\n")
+    text = _problems(rig_dir)
+    assert "rear_left.csv line 6, column suspension_force: '' is not a number" in text
+
+
 def test_byte_order_mark_is_not_part_of_the_header(rig_dir, records):
     # Spreadsheets write UTF-8 with a BOM; "\ufefftime" must still be the time column.
     for path in (rig_dir / "rear_left.csv", rig_dir / "rig.toml"):

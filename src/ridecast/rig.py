@@ -523,6 +523,10 @@ def _read_corner_csv(
     for number, row in enumerate(csv.reader(text.splitlines()), start=1):
         if not row or all(not cell.strip() for cell in row) or row[0].lstrip().startswith("#"):
             continue
+        if len(row) > 1 and not row[-1].strip() and (header is None or len(row) > len(header)):
+            # A spreadsheet's trailing comma, as road files take it (it had been refused as
+            # "unknown column ''"); a row's empty last value under a column stays a gap
+            row = row[:-1]
         if header is None:
             header = [cell.strip().lower() for cell in row]
             header_line = number
