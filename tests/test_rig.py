@@ -147,6 +147,47 @@ def test_units_in_g_and_mm(rig_dir):
     np.testing.assert_allclose(back.travel, original.travel, rtol=1e-10, atol=1e-15)
 
 
+def test_units_in_the_header(rig_dir):
+    """A lab file names its columns' units in the header (``travel [mm]``): read as declared
+    in rig.toml would be (the header had been refused, one "unknown column" per column);
+    a unit not allowed, or one rig.toml contradicts, is an error naming the column."""
+    path = rig_dir / "front_left.csv"
+    original = rig.read_rig(rig_dir).corners["front_left"]
+    lines = path.read_text().splitlines()
+    header = lines[1].split(",")
+    table = np.loadtxt(path, delimiter=",", skiprows=2)
+    table[:, header.index("sprung_acc")] /= GRAVITY
+    table[:, header.index("travel")] *= 1e3
+    named = [
+        {"sprung_acc": "Sprung_Acc [g]", "travel": "travel (mm)", "time": "time [s]"}.get(c, c)
+        for c in header
+    ]
+
+    def write(names: list[str]) -> None:
+        with open(path, "w") as handle:
+            handle.write(",".join(names) + "\n")
+            np.savetxt(handle, table, delimiter=",", fmt="%.12g")
+
+    text = (rig_dir / "rig.toml").read_text()
+    start = text.index("[corners.front_left.units]")
+    stop = text.index("[corners.front_right]")
+    (rig_dir / "rig.toml").write_text(text[:start] + text[stop:])  # no units declared
+    write(named)
+    back = rig.read_rig(rig_dir).corners["front_left"]
+    # the file's %.12g: 5e-12 relative
+    np.testing.assert_allclose(back.sprung_acc, original.sprung_acc, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(back.travel, original.travel, rtol=1e-10, atol=1e-15)
+    write([c.replace("(mm)", "(inch)") for c in named])
+    with pytest.raises(InputError, match=r"column 'travel \(inch\)': unit 'inch' must be 'm' or"):
+        rig.read_rig(rig_dir)
+    (rig_dir / "rig.toml").write_text(
+        text[:start] + '[corners.front_left.units]\ntravel = "m"\n\n' + text[stop:]
+    )
+    write(named)
+    with pytest.raises(InputError, match=r"'travel \(mm\)' says 'mm', rig.toml declares travel"):
+        rig.read_rig(rig_dir)
+
+
 def test_noise_is_relative_rms_and_seeded(vehicle):
     inputs = road_wheel_inputs(vehicle, 20.0, 4.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=7)
     clean = rig.virtual_rig_from_inputs(vehicle, inputs)

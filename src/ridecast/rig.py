@@ -29,7 +29,8 @@ suspension model with two DOFs is usually set up in a laboratory"):
 
 ``front_left.csv`` ... ``rear_right.csv`` (UTF-8, with or without a byte-order mark; ``#``
 comment lines and blank lines skipped; columns in any order, names matched ignoring case and
-surrounding spaces)::
+surrounding spaces; a column may name its unit, ``travel [mm]`` or ``travel (mm)``, one of
+those rig.toml allows, which must agree with rig.toml's if it declares one)::
 
     time,road,sprung_acc,unsprung_acc,travel[,suspension_force]
 
@@ -64,6 +65,7 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -97,6 +99,8 @@ UNITS: dict[str, dict[str, float]] = {
     "suspension_force": {"N": 1.0, "kN": 1e3},
 }
 SI_UNITS = {column: next(iter(units)) for column, units in UNITS.items()}
+#: A column named with its unit in the header, ``travel [mm]`` or ``travel (mm)``.
+HEADER_UNIT = re.compile(r"^(?P<column>[A-Za-z_]+)\s*[\[(]\s*(?P<unit>[^\])]*?)\s*[\])]$")
 
 #: At most this many problems are listed for one rig directory.
 MAX_REPORTED_PROBLEMS = 25
@@ -472,7 +476,7 @@ def _corner_settings(corner: str, table: dict, problems: list[str]) -> dict[str,
     if not isinstance(active, bool):
         problems.append(f"{where}: active = {active!r}: must be true or false")
     units_table = table.get("units", {})
-    units = dict(SI_UNITS)
+    units = {}  # the units rig.toml declares; the others are the header's or SI
     if not isinstance(units_table, dict):
         problems.append(f"{where}: units must be a table [corners.{corner}.units]")
         units_table = {}
@@ -498,10 +502,41 @@ def _corner_settings(corner: str, table: dict, problems: list[str]) -> dict[str,
     }
 
 
+def _header(
+    cells: list[str], declared: dict[str, str], where: str, problems: list[str]
+) -> tuple[list[str], dict[str, str]]:
+    """The columns of a header line and their units: a column may name its unit
+    (``travel [mm]``, :data:`HEADER_UNIT`), which must be one of :data:`UNITS` and agree with
+    the unit rig.toml declares for it; columns without one take rig.toml's, or SI."""
+    units = dict(SI_UNITS) | declared
+    header = []
+    for cell in cells:
+        cell = cell.strip()
+        match = HEADER_UNIT.match(cell)
+        column = match["column"].lower() if match else cell.lower()
+        if match is None or column not in UNITS:
+            header.append(cell.lower())
+            continue
+        header.append(column)
+        unit = match["unit"].replace("²", "^2")
+        if unit not in UNITS[column]:
+            allowed = " or ".join(repr(u) for u in UNITS[column])
+            problems.append(f"{where}: column {cell!r}: unit {unit!r} must be {allowed}")
+        elif column in declared and declared[column] != unit:
+            problems.append(
+                f"{where}: column {cell!r} says {unit!r}, rig.toml declares {column} = "
+                f"{declared[column]!r} under [corners.<corner>.units]: which is it?"
+            )
+        else:
+            units[column] = unit
+    return header, units
+
+
 def _read_corner_csv(
-    path: Path, units: dict[str, str], problems: list[str]
+    path: Path, declared: dict[str, str], problems: list[str]
 ) -> dict[str, NDArray[np.float64]] | None:
-    """Parse one corner file; append problems naming file, line and column."""
+    """Parse one corner file (``declared``: the units rig.toml gives its columns); append
+    problems naming file, line and column."""
     name = path.name
     if not path.is_file():
         problems.append(f"{name}: missing (expected in the rig directory)")
@@ -528,7 +563,7 @@ def _read_corner_csv(
             # "unknown column ''"); a row's empty last value under a column stays a gap
             row = row[:-1]
         if header is None:
-            header = [cell.strip().lower() for cell in row]
+            header, units = _header(row, declared, f"{name} line {number}", problems)
             header_line = number
             hint = wrong_delimiter(header)
             if hint is not None:  # one line, not one per "missing" column
