@@ -818,14 +818,38 @@ def test_consistency_warnings_on_the_unit_of_one_accelerometer(paper_car_case):
         corners={**records.corners, "front_left": sprung_in_g, "rear_right": unsprung_in_g},
     )
     warnings = fc.consistency_warnings(changed, vehicle)
-    assert len(warnings) == 2, warnings
+    assert len(warnings) == 3, warnings
     assert warnings[0].startswith("front_left: the travel is the second integral")
     assert "only with sprung_acc multiplied by 9.8" in warnings[0]
     assert "unsprung_acc multiplied" not in warnings[0]
     assert warnings[1].startswith("rear_right: the travel is the second integral")
     assert "only with unsprung_acc multiplied by 9.9" in warnings[1]
+    # ... and the wheel, 1/g of the road, does not follow it (the road check, below)
+    assert warnings[2].startswith("rear_right: the wheel does not follow the road")
     noisy = rig.add_measurement_noise(records, 0.1, seed=1)
     assert not [w for w in fc.consistency_warnings(noisy, vehicle) if "the travel" in w]
+
+
+def test_consistency_warnings_on_the_unit_of_the_road(paper_car_case):
+    # One corner's road in mm read as m: the wheel's motion, the second integral of
+    # unsprung_acc, is then 0.001 times the road in 1-5 Hz, where a tyre on the road keeps
+    # them about equal. Nothing had said it, and the assembly forecast's error read 0.0 %
+    # (its reference runs on the same road columns). Said, naming the corner; 20 % noise on
+    # every channel leaves the ratio within 0.97-1.44 (ROAD_CHECK_RATIO's docstring), and a
+    # road with no content in the band (an 8 Hz sine) is not checked.
+    vehicle, records, _ = paper_car_case
+    in_mm = dataclasses.replace(
+        records.corners["rear_left"], road=records.corners["rear_left"].road * 1e3
+    )
+    changed = dataclasses.replace(records, corners={**records.corners, "rear_left": in_mm})
+    warnings = [w for w in fc.consistency_warnings(changed, vehicle) if "follow the road" in w]
+    assert len(warnings) == 1 and warnings[0].startswith("rear_left: the wheel does not")
+    assert "is 0.00102 times the road in 1-5 Hz" in warnings[0]  # 1.02 for the true road
+    noisy = rig.add_measurement_noise(records, 0.2, seed=2)
+    assert not [w for w in fc.consistency_warnings(noisy, vehicle) if "follow the road" in w]
+    time = records.time
+    sine = 0.005 * np.sin(2 * np.pi * 8.0 * time)
+    assert fc._road_check(time, sine, records.corners["front_left"].unsprung_acc) is None
 
 
 def test_forecast_takes_the_vehicle_rig_toml_names(paper_car_case, tmp_path):

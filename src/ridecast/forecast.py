@@ -264,6 +264,22 @@ KINEMATIC_CHECK_BAND = (1.0, 20.0)
 #: unit slip is a factor of 9.81 or 1000; 2 % noise on every channel moves it by under 1 %.
 KINEMATIC_CHECK_RATIO = 2.0
 
+#: Band [Hz] of the check that the wheel follows the road (:func:`consistency_warnings`):
+#: above the body mode and below the wheel hop a tyre on the road moves the wheel with it.
+ROAD_CHECK_BAND = (1.0, 5.0)
+
+#: Ratio of the second integral of unsprung_acc to the road in that band outside which
+#: :func:`consistency_warnings` warns: a road in mm read as m gives 0.001. With 20 % noise on
+#: every channel it stays within 0.97-1.44 on ISO 8608 roads (wu2020 and mpe2023, classes
+#: A-E, 5-35 m/s, passive and skyhook) and 1.7 on a 0.5-20 Hz swept sine.
+ROAD_CHECK_RATIO = 3.0
+
+#: Least share of the road's variance above the band's lower edge that must lie in the band
+#: for that check to tell: a road with only leakage there (a sine at 8 Hz, a 5-20 Hz sweep)
+#: leaves the accelerometer's noise, integrated twice, to dominate (ratios 7-40 with 20 %
+#: noise).
+ROAD_CHECK_SHARE = 0.25
+
 #: Lowest rig sample rate [Hz] :func:`consistency_warnings` takes without a warning: its
 #: Nyquist frequency reaches a car's wheel hop (10-15 Hz). For a record over 1000 s long the
 #: warning asks whether the time is in ms read as s (a 10 s test at 200 Hz then reads
@@ -340,6 +356,27 @@ def _kinematic_check(
     return rms_measured / rms_integrated, correlation, a, b
 
 
+def _road_check(time: NDArray, road: NDArray, unsprung_acc: NDArray) -> float | None:
+    """RMS of the second integral of z_u'' (of its cubic spline) over RMS of the road, both
+    band-passed to :data:`ROAD_CHECK_BAND`, where a tyre on the road makes them about equal;
+    None when the record cannot tell (band out of reach, or less than
+    :data:`ROAD_CHECK_SHARE` of the road's variance above the band's lower edge in it)."""
+    from scipy import signal
+    from scipy.interpolate import CubicSpline
+
+    sections, _ = _band_pass(time, ROAD_CHECK_BAND)
+    if sections is None or time.size < 100:
+        return None
+    fs = 1.0 / float(time[1] - time[0])
+    above = signal.butter(2, ROAD_CHECK_BAND[0], "highpass", fs=fs, output="sos")
+    in_band = signal.sosfiltfilt(sections, road)
+    total = float(np.mean(signal.sosfiltfilt(above, road) ** 2))
+    if total == 0.0 or float(np.mean(in_band**2)) < ROAD_CHECK_SHARE * total:
+        return None
+    wheel = signal.sosfiltfilt(sections, CubicSpline(time, unsprung_acc).antiderivative(2)(time))
+    return float(np.sqrt(np.mean(wheel**2) / np.mean(in_band**2)))
+
+
 def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
     """What in the rig records does not fit the vehicle the forecast is for (empty: fine).
 
@@ -364,6 +401,11 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
       or are anti-correlated, a flipped travel sign, or match only with one acceleration
       scaled by more than that factor (one accelerometer in g read as m/s^2: the paper
       and forces methods had been 43 % off in heave without a word);
+    - the second integral of unsprung_acc and the road, which a tyre on the road keeps about
+      equal below the wheel hop, differ in RMS by more than a factor of
+      :data:`ROAD_CHECK_RATIO` in :data:`ROAD_CHECK_BAND` (a road in mm read as m gives
+      0.001; the assembly forecast and its reference both run on that road, so its error
+      had read 0.0 %);
     - a sample rate below :data:`MIN_SAMPLE_RATE` (or time in ms read as s);
     - a record shorter than :data:`MIN_RECORD_DURATION` (or time in s declared as ms);
     - an acceleration whose mean exceeds :data:`ACCELERATION_OFFSET_RATIO` of its RMS about
@@ -496,6 +538,19 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
                 + " and ".join(f"{name} multiplied by {value:.3g}" for name, value in off.items())
                 + f": is the unit of {' and '.join(off)} right? (an acceleration in g read as "
                 f'm/s^2 gives 9.81: declare it "g" under [corners.{corner}.units])'
+            )
+        wheel = (
+            _road_check(records.time, record.road, record.unsprung_acc)
+            if length >= MIN_RECORD_DURATION
+            else None
+        )
+        if wheel is not None and not 1 / ROAD_CHECK_RATIO <= wheel <= ROAD_CHECK_RATIO:
+            warnings.append(
+                f"{corner}: the wheel does not follow the road: the second integral of "
+                f"unsprung_acc is {wheel:.3g} times the road in {ROAD_CHECK_BAND[0]:g}-"
+                f"{ROAD_CHECK_BAND[1]:g} Hz, about 1 for a tyre on the road below its wheel "
+                "hop: are the units of road and unsprung_acc right? (a road in mm read as m "
+                "gives 0.001)"
             )
         if record.suspension_force is None:
             continue
