@@ -852,6 +852,19 @@ def test_consistency_warnings_on_the_unit_of_the_road(paper_car_case):
     assert fc._road_check(time, sine, records.corners["front_left"].unsprung_acc) is None
 
 
+def test_an_assembly_that_cannot_fit_says_what_the_records_checks_found(paper_car_case):
+    # Time in ms read as s (rig.toml declaring no rate): the assembly's fits refuse the
+    # 0.2 Hz records, and the error had stood alone; the consistency check's question
+    # (time in ms read as s?) is now said with it, as the other methods' warnings say it.
+    vehicle, records, _ = paper_car_case
+    slow = dataclasses.replace(records, time=records.time * 1e3)
+    with pytest.raises(InputError) as info:
+        fc.forecast(slow, vehicle, "assembly")
+    message = str(info.value)
+    assert message.startswith("rig record: a sample rate of 0.2 Hz is too low to identify")
+    assert "is its time in ms read as s?" in message
+
+
 def test_forecast_takes_the_vehicle_rig_toml_names(paper_car_case, tmp_path):
     # Without --vehicle the forecast was for wu2020 whatever rig.toml said: a rig of mpe2023
     # came out 74-84 % off with exit status 0, and a rig of an edited copy of wu2020 (same

@@ -1098,7 +1098,17 @@ def forecast(
     elif method == "forces":
         channels = _forces(records, vehicle)
     else:
-        channels, details = _assembly(records, vehicle, controller)
+        try:
+            channels, details = _assembly(records, vehicle, controller)
+        except InputError as error:
+            # What the records' checks find may be why (time in ms read as s gives a rate
+            # the fits cannot use): said with the error, which had stood alone.
+            found = consistency_warnings(records, vehicle)
+            if not found:
+                raise
+            raise InputError(
+                [*error.problems, "the records' checks found (the cause?):", *found]
+            ) from None
     warnings = consistency_warnings(records, vehicle) + details.pop("warnings", [])
     details = {**details, "warnings": warnings}
     return Forecast(
