@@ -790,12 +790,12 @@ def vibration_total_value(
     ndarray
         a_v [m/s^2], broadcast shape of the inputs.
     """
-    try:
-        kx, ky, kz = (float(k) for k in multipliers)
-    except (TypeError, ValueError):
+    factors = real_array(multipliers, "multipliers", "three numbers (k_x, k_y, k_z)")
+    if factors.shape != (3,):
         raise InputError(
             f"multipliers: three numbers (k_x, k_y, k_z) expected, got {multipliers!r}"
-        ) from None
+        )
+    kx, ky, kz = (float(k) for k in factors)
     if not all(math.isfinite(k) and k >= 0 for k in (kx, ky, kz)):
         raise InputError(f"multipliers: must be finite and >= 0, got {multipliers!r}")
     values = {}
