@@ -609,7 +609,7 @@ def test_metric_inputs_are_checked():
     with pytest.raises(InputError, match="multipliers"):
         metrics.vibration_total_value(0.1, 0.1, 0.2, (1.4, 1.4))
     # text is refused, as for the a_w (("1.4", "1.4", "1") had been taken as numbers)
-    with pytest.raises(InputError, match="multipliers = .*: must be three numbers .*not text"):
+    with pytest.raises(InputError, match=r"multipliers = .*: must be three numbers .*not text"):
         metrics.vibration_total_value(0.1, 0.1, 0.2, ("1.4", "1.4", "1"))
     channels = {"front_left_tire_force": np.ones(100)}
     with pytest.raises(InputError, match="'front_lefft' match no"):
