@@ -357,7 +357,7 @@ def test_netcdf_without_xarray_fails_before_the_run(tmp_path, monkeypatch, capsy
     assert "ridecast[io]" in capsys.readouterr().err
 
 
-def test_a_quarter_car_run_records_its_corner_and_sprung_mass(capsys):
+def test_a_quarter_car_run_records_its_corner_and_sprung_mass(capsys, tmp_path):
     # simulate's header, its JSON "run" block and modes --json had said "quarter" only: a
     # --sprung-mass 300 run could not be told from (or repeated as) the 341 kg default.
     argv = ["--model", "quarter", "--corner", "rear_left", "--sprung-mass", "300",
@@ -373,3 +373,11 @@ def test_a_quarter_car_run_records_its_corner_and_sprung_mass(capsys):
     assert main(["modes", *argv[:6], "--json"]) == 0
     document = json.loads(capsys.readouterr().out)
     assert document["corner"] == "rear_left" and document["sprung_mass"] == 300.0
+    # ... and so do its files, passive or controlled (--out had said "quarter" only)
+    from ridecast.simulate import Response
+
+    for extra in ([], ["--controller", "skyhook"]):
+        path = tmp_path / f"quarter{len(extra)}.csv"
+        assert run([*argv, *extra, "--out", str(path)]) == 0
+        attrs = Response.from_csv(path).attrs
+        assert attrs["corner"] == "rear_left" and attrs["sprung_mass"] == 300.0, extra

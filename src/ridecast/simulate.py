@@ -1127,14 +1127,8 @@ def simulate(
                     "is not finite"
                 ) from None
         raise
-    from ridecast import __version__
-
     attrs = {
-        "ridecast": __version__,
-        "model": getattr(model, "name", ""),
-        "vehicle": getattr(getattr(model, "vehicle", None), "name", ""),
-        "vehicle_source": getattr(getattr(model, "vehicle", None), "source", ""),
-        "speed": float(getattr(wheel_inputs, "speed", 0.0)),
+        **run_attributes(model, getattr(wheel_inputs, "speed", 0.0)),
         "hold": hold,
         "static_tire_loads": _kept_loads(
             {
@@ -1145,6 +1139,27 @@ def simulate(
         ),
     }
     return Response(time, names, values, attrs)
+
+
+def run_attributes(model: Any, speed: float) -> dict[str, Any]:
+    """What a response's attributes (and a command's JSON run block) say of its run:
+    ridecast's version, the model, its vehicle (name and source: preset or absolute file
+    path), the speed [m/s]; for a quarter car also its corner and sprung mass [kg], without
+    which the run cannot be repeated (``--sprung-mass`` overrides the corner mass)."""
+    from ridecast import __version__
+
+    vehicle = getattr(model, "vehicle", None)
+    attrs: dict[str, Any] = {
+        "ridecast": __version__,
+        "model": getattr(model, "name", ""),
+        "vehicle": getattr(vehicle, "name", ""),
+        "vehicle_source": getattr(vehicle, "source", ""),
+        "speed": float(speed),
+    }
+    if attrs["model"] == "quarter":
+        attrs["corner"] = model.corners[0]
+        attrs["sprung_mass"] = float(model.sprung_mass)
+    return attrs
 
 
 def _kept_loads(loads: dict[str, float], channels: Sequence[str]) -> dict[str, float]:

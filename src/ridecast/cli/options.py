@@ -252,28 +252,19 @@ def warn_unused_lateral(inputs: Any, model: Any, command: str) -> None:
 def run_description(
     args: argparse.Namespace, model: Any, time: Any, dt: float, realizations: int
 ) -> dict[str, Any]:
-    """The ``run`` block of a command's JSON: ridecast's version, vehicle (name and source:
-    preset or absolute file path), model, road, seed, speed, duration [s], dt [s],
-    realisations; for a quarter car also its ``corner`` and ``sprung_mass`` [kg], without
-    which the run is not repeatable (``--sprung-mass`` overrides the corner mass)."""
-    from ridecast import __version__
+    """The ``run`` block of a command's JSON: :func:`ridecast.simulate.run_attributes`
+    (version, vehicle, model, speed, a quarter car's corner and sprung mass) and the road,
+    seed, duration [s], dt [s], realisations."""
+    from ridecast.simulate import run_attributes
 
-    run = {
-        "ridecast": __version__,
-        "vehicle": model.vehicle.name,
-        "vehicle_source": model.vehicle.source,
-        "model": model.name,
+    return {
+        **run_attributes(model, args.speed),
         "road": args.road if args.road is not None else args.road_file,
         "seed": used_seed(args),
-        "speed": args.speed,
         "duration": float(time[-1]),
         "dt": dt,
         "realizations": realizations,
     }
-    if model.name == "quarter":
-        run["corner"] = model.corners[0]
-        run["sprung_mass"] = float(model.sprung_mass)
-    return run
 
 
 def model_text(run: dict[str, Any]) -> str:

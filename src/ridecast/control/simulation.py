@@ -502,16 +502,11 @@ def controller_description(controller: Controller) -> str:
 
 def to_response(run: ControlledRun, wheel_inputs: Any):
     """The :class:`ridecast.simulate.Response` of a :class:`ControlledRun`."""
-    from ridecast import __version__
-    from ridecast.simulate import Response
+    from ridecast.simulate import Response, run_attributes
 
     model = run.model
     attrs = {
-        "ridecast": __version__,
-        "model": model.name,
-        "vehicle": model.vehicle.name,
-        "vehicle_source": model.vehicle.source,
-        "speed": float(getattr(wheel_inputs, "speed", 0.0)),
+        **run_attributes(model, getattr(wheel_inputs, "speed", 0.0)),
         "hold": "foh",
         "static_tire_loads": {
             f"{corner}_tire_force": float(load) for corner, load in model.static_tire_loads.items()
