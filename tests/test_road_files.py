@@ -49,6 +49,10 @@ BAD_FILES = [
     ("# only a comment\n\n", None, "empty road file"),
     ("", None, "empty road file"),
     ("distance,left,right\n0,0,0\n1,,0\n", 3, "'' is not a number"),
+    # A gap in the last column: an empty value, not a row cut short ("2 fields, the header
+    # has 3", as "1,0" gives); a spreadsheet's trailing comma on every line too.
+    ("distance,left,right\n0,0,0\n1,0.001,\n", 3, "right = '' is not a number"),
+    ("distance,left,right,\n0,0,0,\n1,0.001,,\n", 3, "right = '' is not a number"),
     # A spreadsheet's export with decimal commas: one line naming the separator (it had been
     # four: an unknown column 'distance;left;right' and three missing ones).
     ("distance;left;right\n0;0;0\n1;0,001;0\n", 1, "separated by semicolons, not commas"),

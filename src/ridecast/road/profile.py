@@ -223,11 +223,16 @@ class RoadProfile:
         return read_road_csv(path)
 
 
-def _fields(line: str) -> list[str]:
+def _fields(line: str, header: list[str] | None) -> list[str]:
     """The comma-separated fields of a line, quoted or not (RFC 4180), a trailing comma's
-    empty field dropped."""
+    empty field dropped: on the header, or on a row with one field more than the
+    ``header``. A row's empty last value under a column stays a gap ("right = '' is not a
+    number"; "0.1,0.001," had read "2 fields, the header has 3", as a row cut short)."""
     fields = [item.strip() for item in next(csv.reader([line], skipinitialspace=True))]
-    return fields[:-1] if len(fields) > 1 and fields[-1] == "" else fields
+    trailing = len(fields) > 1 and fields[-1] == ""
+    if trailing and (header is None or len(fields) > len(header)):
+        return fields[:-1]
+    return fields
 
 
 def read_road_csv(path: str | Path) -> RoadProfile:
@@ -261,7 +266,7 @@ def read_road_csv(path: str | Path) -> RoadProfile:
         line = raw.strip()
         if not line or line.startswith("#"):
             continue
-        fields = _fields(line)
+        fields = _fields(line, header)
         if header is None:
             header_line = number
             header = [name.lower() for name in fields]
