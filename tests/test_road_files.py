@@ -140,3 +140,26 @@ def test_files_as_spreadsheets_and_loggers_write_them(tmp_path):
         np.delete(road.distance, 5), np.delete(road.left, 5), np.delete(road.right, 5)
     )
     assert gappy.spacing is None
+
+
+@pytest.mark.parametrize("step", [0.0254, 0.03048])  # 1 inch, 0.1 ft
+def test_distances_rounded_to_mm_on_inch_steps_are_uniform(tmp_path, step):
+    # Steps of 1 inch (or 0.1 ft) written in m to 3 decimals lie up to 0.5 mm off the grid,
+    # 2 % (1.6 %) of a step: the 1 % tolerance refused them, and "ridecast road --input"
+    # said "not uniformly spaced; resample it" of a profilometer's plain file.
+    road = iso8608_profile("C", 2000 * step, step, seed=3)
+    rows = [
+        f"{x:.3f},{a:.6f},{b:.6f}"
+        for x, a, b in zip(road.distance, road.left, road.right, strict=True)
+    ]
+    path = tmp_path / "inch.csv"
+    path.write_text("distance,left,right\n" + "\n".join(rows) + "\n")
+    back = RoadProfile.from_csv(path)
+    assert back.spacing == pytest.approx(step, rel=1e-9)
+    # Still not uniform: a missing sample, and a jitter larger than the rounding.
+    missing = RoadProfile(
+        np.delete(back.distance, 700), np.delete(back.left, 700), np.delete(back.right, 700)
+    )
+    assert missing.spacing is None
+    jitter = np.random.default_rng(0).uniform(-1.5e-3, 1.5e-3, back.n_points)
+    assert RoadProfile(np.round(back.distance + jitter, 3), back.left, back.right).spacing is None

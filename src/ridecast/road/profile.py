@@ -40,8 +40,15 @@ LATERAL_COLUMNS = ("left_lateral", "right_lateral")
 MAX_REPORTED_PROBLEMS = 20
 
 #: A profile is uniformly sampled when each distance lies within this fraction of a step of
-#: the uniform grid (:attr:`RoadProfile.spacing`). [-]
+#: the uniform grid (:attr:`RoadProfile.spacing`), plus the rounding of distances written to
+#: fewer decimals (:data:`ROUNDING_SHARE`). [-]
 SPACING_TOLERANCE = 0.01
+
+#: Distances that are all whole multiples of a decimal unit u (1 mm: 3 decimals in metres) no
+#: larger than this share of a step are taken as rounded to it: each may lie a further u / 2
+#: off the grid (1 mm on steps of 1 inch, 25.4 mm, is 2 % of a step; a missing sample, half
+#: a step or more, is still not uniform). [-]
+ROUNDING_SHARE = 0.1
 
 
 def _as_track(name: str, values: ArrayLike | None, n_points: int) -> NDArray[np.float64] | None:
@@ -159,12 +166,15 @@ class RoadProfile:
         """The sample spacing if it is uniform, else None. [m]
 
         Uniform: every distance within :data:`SPACING_TOLERANCE` of a step of the uniform
-        grid from the first distance to the last (a file's distances rounded to its
-        decimals are: 1 mm on steps of 1/15 m is 0.75 % of a step).
+        grid from the first distance to the last, plus half the decimal unit the distances
+        are rounded to when that unit is at most :data:`ROUNDING_SHARE` of a step (a file's
+        distances rounded to its decimals are: 1 mm on steps of 1/15 m is 0.75 % of a step,
+        on steps of 1 inch 2 %, which the 1 % alone had refused).
         """
         step = self.length / (self.n_points - 1)
         grid = self.distance[0] + step * np.arange(self.n_points)
-        if np.max(np.abs(self.distance - grid)) <= SPACING_TOLERANCE * step:
+        tolerance = SPACING_TOLERANCE * step + _rounding(self.distance, ROUNDING_SHARE * step)
+        if np.max(np.abs(self.distance - grid)) <= tolerance:
             return float(step)
         return None
 
@@ -221,6 +231,20 @@ class RoadProfile:
     def from_csv(cls, path: str | Path) -> RoadProfile:
         """Read a road file; every problem is an :class:`InputError` naming the line."""
         return read_road_csv(path)
+
+
+def _rounding(values: NDArray[np.float64], largest: float) -> float:
+    """Half the decimal unit u = 10^-d (d = 0..6) that ``values`` are all whole multiples of,
+    the coarsest such, if u <= ``largest``; else 0 (values rounded to no decimals, or to
+    decimals too coarse to tell rounding from a gap)."""
+    for decimals in range(7):
+        unit = 10.0**-decimals
+        if unit > largest:
+            continue
+        scaled = values / unit
+        if np.all(np.abs(scaled - np.rint(scaled)) <= 1e-6):
+            return unit / 2.0
+    return 0.0
 
 
 def _fields(line: str, header: list[str] | None) -> list[str]:
