@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -38,6 +38,9 @@ from ridecast.decouple import equivalent_corner_masses
 from ridecast.errors import InputError
 from ridecast.names import MODEL_NAMES
 from ridecast.vehicle import CORNERS, Corner, Vehicle, check_corner, check_mass
+
+if TYPE_CHECKING:
+    import control
 
 #: Standard gravity. [m/s^2]
 GRAVITY = 9.80665
@@ -168,7 +171,7 @@ class LinearModel:
             outputs=self.channels,
         )
 
-    def to_control(self, actuators: bool = False):
+    def to_control(self, actuators: bool = False) -> control.StateSpace:
         """The state space as a python-control ``StateSpace`` (needs ``pip install control``)."""
         try:
             import control

@@ -73,7 +73,7 @@ import warnings
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import scipy.linalg
@@ -81,6 +81,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from ridecast.checks import TIME_STEP_TOLERANCE, real_array, uneven_step
 from ridecast.errors import InputError, RidecastWarning, user_stacklevel
+
+if TYPE_CHECKING:
+    import xarray
 
 HOLDS = ("foh", "zoh")
 
@@ -733,7 +736,7 @@ class Response:
                 f"realization = {realization!r}: must be in 0..{self.realizations - 1}"
             )
 
-    def to_xarray(self):
+    def to_xarray(self) -> xarray.Dataset:
         """An ``xarray.Dataset``: one variable per channel, dims (realization, time)."""
         xr = require_xarray()
         data = {

@@ -189,7 +189,7 @@ class Law:
         """True when the closed loop is linear: a linear law and an ideal actuator."""
         return self.linear and self.actuator.is_ideal
 
-    def with_actuator(self, **limits) -> Law:
+    def with_actuator(self, **limits: float | None) -> Law:
         """A copy with some actuator limits changed (``f_max``, ``f_min``, ``time_constant``)."""
         return dataclasses.replace(self, actuator=dataclasses.replace(self.actuator, **limits))
 
@@ -387,7 +387,9 @@ class OnOffSkyhook(SemiActiveLaw):
         self._check_actuator()
         self._check_range()
 
-    def coefficient(self, body_velocity, travel_rate):
+    def coefficient(
+        self, body_velocity: NDArray[np.float64], travel_rate: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
         return np.where(body_velocity * travel_rate > 0.0, self.c_max, self.c_min)
 
 
@@ -423,7 +425,9 @@ class ContinuousSkyhook(SemiActiveLaw):
         _check(self.spec_name, "c_sky [N s/m]", self.c_sky)
         self._check_range()
 
-    def coefficient(self, body_velocity, travel_rate):
+    def coefficient(
+        self, body_velocity: NDArray[np.float64], travel_rate: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
         same_sign = body_velocity * travel_rate > 0.0
         safe_rate = np.where(same_sign, travel_rate, 1.0)
         tracked = np.clip(self.c_sky * body_velocity / safe_rate, self.c_min, self.c_max)

@@ -36,7 +36,13 @@ from ridecast.control.plant import Plant, plant
 from ridecast.control.stepper import integrate
 from ridecast.errors import InputError, RidecastWarning
 from ridecast.models import LinearModel, StateSpace, build, check_model
-from ridecast.simulate import static_state, time_grid, wheel_input_array
+from ridecast.simulate import (
+    Response,
+    run_attributes,
+    static_state,
+    time_grid,
+    wheel_input_array,
+)
 from ridecast.vehicle import CORNERS, Vehicle
 
 METHODS = ("auto", "linear", "stepper")
@@ -430,7 +436,7 @@ def simulate_controlled(
     x0: np.ndarray | None = None,
     progress: Callable[[float], Any] | None = None,
     **model_options: Any,
-):
+) -> Response:
     """Time response of a vehicle model under a control law.
 
     Parameters
@@ -502,7 +508,6 @@ def controller_description(controller: Controller) -> str:
 
 def to_response(run: ControlledRun, wheel_inputs: Any):
     """The :class:`ridecast.simulate.Response` of a :class:`ControlledRun`."""
-    from ridecast.simulate import Response, run_attributes
 
     model = run.model
     attrs = {

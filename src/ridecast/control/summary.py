@@ -3,12 +3,20 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import trapezoid
 
 from ridecast.errors import InputError
+
+if TYPE_CHECKING:
+    from ridecast.control.feedback import Controller
+    from ridecast.models import LinearModel
+    from ridecast.road import WheelInputs
+    from ridecast.simulate import Response
+    from ridecast.vehicle import Vehicle
 
 
 def actuator_energy(power: ArrayLike, dt: float) -> dict[str, NDArray[np.float64]]:
@@ -54,7 +62,7 @@ def actuator_summary(
     return out
 
 
-def actuator_report(response) -> dict[str, dict[str, float | list]]:
+def actuator_report(response: Response) -> dict[str, dict[str, float | list]]:
     """Per actuator corner, :func:`actuator_summary` of a controlled response, JSON-ready
     (floats; lists over realisations when there are several). {} without actuator channels.
 
@@ -94,7 +102,7 @@ COMPARISON_ROWS: dict[str, tuple[str, str]] = {
 }
 
 
-def comparison_metrics(response, weighting: str = "Wk") -> dict[str, float | None]:
+def comparison_metrics(response: Response, weighting: str = "Wk") -> dict[str, float | None]:
     """Ride and actuator figures of a controlled response, one number each (the mean over
     realisations): the rows of :data:`COMPARISON_ROWS`; None where the model lacks the
     channel (no seat, no roll in a half car).
@@ -152,11 +160,11 @@ def comparison_metrics(response, weighting: str = "Wk") -> dict[str, float | Non
 
 
 def compare_controllers(
-    model,
-    vehicle,
-    wheel_inputs,
-    controllers,
-    **options,
+    model: str | LinearModel,
+    vehicle: Vehicle | None,
+    wheel_inputs: WheelInputs,
+    controllers: Mapping[str, Controller],
+    **options: Any,
 ) -> dict[str, dict[str, float | None]]:
     """:func:`comparison_metrics` of each controller on the same road.
 

@@ -17,6 +17,9 @@ corners in :data:`ridecast.vehicle.CORNERS` order.
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Any
+
 from ridecast.road.analysis import fit_iso8608, profile_psd, road_summary, track_coherence
 from ridecast.road.events import (
     chirp_road,
@@ -59,7 +62,7 @@ from ridecast.road.wheels import (
 )
 
 
-def plot_psd(*args, **kwargs):
+def plot_psd(*args: Any, **kwargs: Any) -> Path:
     """See :func:`ridecast.road.plot.plot_psd` (imports matplotlib only when called)."""
     from ridecast.road.plot import plot_psd as _plot_psd
 
