@@ -928,7 +928,12 @@ def inertia_warnings(
     cg_to_left_wheels: float,
     cg_to_right_wheels: float,
 ) -> list[str]:
-    """Warnings about the inertias: negative decoupled inertias, impossible inertia sets."""
+    """Warnings about the inertias: negative decoupled inertias, impossible inertia sets.
+
+    ``mass`` [kg] (m_c), the inertias about the CG [kg m^2] (I_x, I_y, I_z) and the CG's
+    distances to the axles and wheels [m] (l_f, l_r, l_2, l_1), in SI: the messages give
+    the values in kg m^2.
+    """
     args = (
         mass,
         roll_inertia,
