@@ -508,7 +508,6 @@ def controller_description(controller: Controller) -> str:
 
 def to_response(run: ControlledRun, wheel_inputs: Any):
     """The :class:`ridecast.simulate.Response` of a :class:`ControlledRun`."""
-
     model = run.model
     attrs = {
         **run_attributes(model, getattr(wheel_inputs, "speed", 0.0)),
