@@ -830,6 +830,22 @@ def test_consistency_warnings_on_the_unit_of_one_accelerometer(paper_car_case):
     assert not [w for w in fc.consistency_warnings(noisy, vehicle) if "the travel" in w]
 
 
+def test_an_on_off_damper_rig_is_not_asked_about_its_units(paper_car_case):
+    # The virtual rig of an on/off damper without a valve lag slides: its sampled body
+    # accelerations chatter and fit the travel with scales of -1.5..0.95 (G_SLIP_FACTOR's
+    # docstring). ridecast's own SI records had been asked "is the unit of sprung_acc
+    # right?" on three corners; only a scale that looks like g (or 1 / g) is said.
+    from ridecast.control import parse_controller
+    from ridecast.road import road_wheel_inputs
+
+    vehicle = paper_car_case[0]
+    inputs = road_wheel_inputs(vehicle, 20.0, 4.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=1)
+    records = rig.virtual_rig_from_inputs(
+        vehicle, inputs, controller=parse_controller("semi_skyhook")
+    )
+    assert not [w for w in fc.consistency_warnings(records, vehicle) if "unit of" in w]
+
+
 def test_consistency_warnings_on_the_unit_of_the_road(paper_car_case):
     # One corner's road in mm read as m: the wheel's motion, the second integral of
     # unsprung_acc, is then 0.001 times the road in 1-5 Hz, where a tyre on the road keeps

@@ -119,7 +119,7 @@ from numpy.typing import NDArray
 
 from ridecast.errors import InputError, RidecastWarning, user_stacklevel
 from ridecast.names import FORECAST_METHODS
-from ridecast.rig import RigRecords
+from ridecast.rig import GRAVITY, RigRecords
 from ridecast.road import spline_rate
 from ridecast.vehicle import CORNERS, PAPER_CORNER_INDEX, Vehicle
 
@@ -264,6 +264,18 @@ KINEMATIC_CHECK_BAND = (1.0, 20.0)
 #: unit slip is a factor of 9.81 or 1000; 2 % noise on every channel moves it by under 1 %.
 KINEMATIC_CHECK_RATIO = 2.0
 
+#: A scale of one accelerometer in that check (the fit s = a I(z_s'') - b I(z_u'')) within
+#: this factor of g = 9.81 or 1 / g is said to be the unit slip it looks like (g read as
+#: m/s^2, or the reverse): with 20 % noise on every channel a g slip reads 8.3-11.1. Other
+#: scales are not said: records of an on/off damper without a valve lag (sliding, see
+#: :func:`ridecast.control.ideal_on_off`), whose sampled accelerations chatter, read -1.5 to
+#: 0.95 (and had been asked "is the unit of sprung_acc right?").
+G_SLIP_FACTOR = 1.5
+
+#: Share of the residual of the fit with a = b = 1 that the free fit may leave for its scales
+#: to be read at all (:func:`_kinematic_check`).
+G_SLIP_RESIDUAL = 0.25
+
 #: Band [Hz] of the check that the wheel follows the road (:func:`consistency_warnings`):
 #: above the body mode and below the wheel hop a tyre on the road moves the wheel with it.
 ROAD_CHECK_BAND = (1.0, 5.0)
@@ -329,7 +341,11 @@ def _kinematic_check(
     The scales tell a unit slip of one accelerometer, which the ratio and the correlation do
     not: with one corner's sprung_acc in g read as m/s^2, the ratio of the paper's car is
     1.2-1.5 and the correlation 0.3-0.9 (20 % noise on every channel gives 0.7), but a is 9.8
-    (b 1.0); with 20 % noise on every channel a and b stay within 0.56-1.37."""
+    (b 1.0); with 20 % noise on every channel a and b stay within 0.56-1.37. They are given
+    (else 1 and 1) only where they fit the travel much better than 1 and 1 do, leaving at
+    most :data:`G_SLIP_RESIDUAL` of that fit's residual: a g slip leaves 0-0.08 of it
+    (0.51 at most with 20 % noise), while the chattering samples of a sliding on/off damper
+    (:func:`ridecast.control.ideal_on_off`), whose scale is not determined, leave 0.29-0.96."""
     from scipy import signal
     from scipy.interpolate import CubicSpline
 
@@ -353,6 +369,9 @@ def _kinematic_check(
     else:
         solution, *_ = np.linalg.lstsq(design / scale, measured, rcond=None)
         a, b = (float(value) for value in solution / scale)
+        free = float(np.mean((measured - a * sprung + b * unsprung) ** 2))
+        if free > G_SLIP_RESIDUAL * float(np.mean((measured - integrated) ** 2)):
+            a = b = 1.0
     return rms_measured / rms_integrated, correlation, a, b
 
 
@@ -399,8 +418,8 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
       of at least :data:`MIN_RECORD_DURATION`), a unit slip (travel in
       mm read as m gives 1000; it made the assembly forecast 140 times too small, silently),
       or are anti-correlated, a flipped travel sign, or match only with one acceleration
-      scaled by more than that factor (one accelerometer in g read as m/s^2: the paper
-      and forces methods had been 43 % off in heave without a word);
+      scaled by g or 1 / g (within :data:`G_SLIP_FACTOR`: one accelerometer in g read as
+      m/s^2; the paper and forces methods had been 43 % off in heave without a word);
     - the second integral of unsprung_acc and the road, which a tyre on the road keeps about
       equal below the wheel hop, differ in RMS by more than a factor of
       :data:`ROAD_CHECK_RATIO` in :data:`ROAD_CHECK_BAND` (a road in mm read as m gives
@@ -516,7 +535,10 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
         off = {
             name: value
             for name, value in zip(("sprung_acc", "unsprung_acc"), scales, strict=True)
-            if not 1 / KINEMATIC_CHECK_RATIO <= value <= KINEMATIC_CHECK_RATIO
+            if any(
+                1 / G_SLIP_FACTOR <= value / slip <= G_SLIP_FACTOR
+                for slip in (GRAVITY, 1 / GRAVITY)
+            )
         }
         if correlation < 0:
             warnings.append(
