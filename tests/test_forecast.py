@@ -599,6 +599,24 @@ def test_a_controlled_reference_needs_an_active_rig_or_assembly(paper_car_case):
     assert not any(passive.corners[c].active for c in CORNERS)
 
 
+def test_a_rig_run_under_a_whole_vehicle_law_is_not_forecast_under_it():
+    # The rig ran an LQR per quarter car; the full car cannot run those laws. Spread over
+    # the active corners, the law given alone had failed with "LQR is a whole-vehicle law;
+    # give it alone, not per corner".
+    from ridecast.control import parse_controller
+
+    law = parse_controller("lqr:f_max=2000")
+    vehicle = load_vehicle("wu2020")
+    inputs = road_wheel_inputs(vehicle, 20.0, 2.0, dt=rig.DEFAULT_DT, road="iso8608:C", seed=3)
+    records = rig.virtual_rig_from_inputs(vehicle, inputs, controller=law)
+    message = r"lqr is a whole-vehicle law, but the rig ran it at front_left, front_right"
+    with pytest.raises(InputError, match=message):
+        fc.forecast(records, vehicle, "assembly", controller=law)
+    with pytest.raises(InputError, match=message):
+        fc.check_error_reference(records, law, "assembly")
+    fc.forecast(records, vehicle, "assembly")  # the open-loop replay of the rig's force
+
+
 def test_cli_json_with_error(tmp_path, paper_car_case, capsys):
     import json
 

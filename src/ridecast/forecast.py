@@ -1048,6 +1048,15 @@ def rig_laws(records: RigRecords, controller: Any) -> Any:
                 "active = true): give the laws they ran, at those corners"
             )
         return controller
+    if active and not controller.local:
+        # Spread over the active corners it had failed in assign_laws with "LQR is a
+        # whole-vehicle law; give it alone, not per corner", although it was given alone.
+        raise InputError(
+            f"controller: {controller.spec_name} is a whole-vehicle law, but the rig ran it "
+            f"at {', '.join(active)} as one quarter car each (a quarter-car design per "
+            "corner), which the full car cannot run: forecast that rig without a controller "
+            "(the assembly then replays the rig's actuator force open loop)"
+        )
     return {c: controller for c in active} if active else controller
 
 
