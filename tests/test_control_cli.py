@@ -183,6 +183,14 @@ def test_simulate_controller_table(capsys):
     assert "controller semi_skyhook (stepper route): semi_skyhook: damper F = -c v_r" in out
     assert "c_max = 4000 N s/m" in out and "OnOffSkyhook(" not in out
     assert "force rms" in out and "absorbed" in out
+    assert "absorbed (mean over realisations)" not in out
+    # several realisations: the actuator figures are means, said as the channel table says it
+    assert (
+        main([*SIMULATE, "--duration", "0.5", "--realizations", "2", "--controller", "skyhook"])
+        == 0
+    )
+    out = capsys.readouterr().out
+    assert "absorbed (mean over realisations)" in out
 
 
 @pytest.mark.parametrize(

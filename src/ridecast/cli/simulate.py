@@ -222,8 +222,12 @@ def _print_actuators(document: dict[str, Any]) -> None:
 
     law = document["controller"]
     print(f"controller {law['spec']} ({law['method']} route): {law['description']}")
+    # As the channel table says it: the figures of several realisations are their means.
+    batched = any(isinstance(x, list) for figures in actuators.values() for x in figures.values())
+    label = " (mean over realisations)" if batched else ""
     print(
-        f"{'actuator':<32} {'force rms':>12} {'force peak':>12} {'supplied':>12} {'absorbed':>12}"
+        f"{'actuator':<32} {'force rms':>12} {'force peak':>12} {'supplied':>12} "
+        f"{'absorbed':>12}{label}"
     )
     print(f"{'':<32} {'[N]':>12} {'[N]':>12} {'[J]':>12} {'[J]':>12}")
     for corner, figures in actuators.items():
