@@ -192,6 +192,10 @@ def test_bad_settings_fail_before_any_work(tmp_path):
     # "passive" made the active car a second passive one, still called active
     with pytest.raises(InputError, match="sets an active car beside the passive one"):
         cs.run_case_study(cs.CaseStudyConfig(controller="passive"), progress=said.append)
+    # an LQR had run as four quarter-car LQRs on the rig against one full-car LQR in the
+    # reference: the active assembly errors (6-23 % over 4 s) compared two different cars
+    with pytest.raises(InputError, match="lqr is a whole-vehicle law; the rig would run"):
+        cs.run_case_study(cs.CaseStudyConfig(controller="lqr:f_max=2000"), progress=said.append)
     assert said == []
     (tmp_path / "file").write_text("")
     with pytest.raises(InputError, match="cannot create"):

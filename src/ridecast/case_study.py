@@ -307,6 +307,16 @@ def run_case_study(
             f"controller = {config.controller!r}: the case study sets an active car beside the "
             "passive one; give a control law (e.g. skyhook:c_sky=3000,f_max=2000,f_min=200)"
         )
+    if not law.local:
+        # The rig had run a quarter-car LQR at each corner and the direct full car one LQR of
+        # the whole car: the forecast errors compared two differently controlled cars.
+        raise InputError(
+            f"controller = {config.controller!r}: {law.spec_name} is a whole-vehicle law; the "
+            "rig would run a quarter-car design at each corner and the full car one design of "
+            "the whole car, two different controllers, so the forecast errors would compare "
+            "different cars; give a corner law (skyhook, groundhook, hybrid, semi_skyhook, "
+            "continuous_skyhook)"
+        )
     say(
         f"road: ISO 8608 class {config.road_class} vertical, class {config.lateral_class} "
         f"lateral, seed {config.seed}, {config.speed:g} m/s, {config.duration:g} s"
