@@ -245,6 +245,13 @@ def test_the_actuator_must_be_an_actuator(cls, actuator):
         cls(actuator=actuator)
 
 
+def test_with_actuator_names_an_unknown_limit():
+    # A misspelt limit had raised a bare TypeError from dataclasses.replace.
+    with pytest.raises(InputError, match=r"unknown limit\(s\) 'fmax'; allowed: f_max, f_min"):
+        Skyhook().with_actuator(fmax=1000.0)
+    assert Skyhook().with_actuator(f_max=1000.0).actuator.f_max == 1000.0
+
+
 def test_lqr_gain_needs_an_lqr_law_and_a_plant(wu2020):
     # lqr_gain(plant, Skyhook()) failed with an AttributeError (no comfort_weight).
     from ridecast.control import lqr_gain

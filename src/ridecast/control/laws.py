@@ -191,6 +191,13 @@ class Law:
 
     def with_actuator(self, **limits: float | None) -> Law:
         """A copy with some actuator limits changed (``f_max``, ``f_min``, ``time_constant``)."""
+        known = [item.name for item in dataclasses.fields(self.actuator)]
+        unknown = [name for name in limits if name not in known]
+        if unknown:  # dataclasses.replace had raised a bare TypeError
+            raise InputError(
+                f"with_actuator: unknown limit(s) {', '.join(map(repr, unknown))}; "
+                f"allowed: {', '.join(known)}"
+            )
         return dataclasses.replace(self, actuator=dataclasses.replace(self.actuator, **limits))
 
     def describe(self) -> str:
