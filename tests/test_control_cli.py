@@ -249,7 +249,9 @@ def test_compare_says_an_unstable_loop(capsys):
     base = ["compare", "--road", "iso8608:C", "--seed", "1", "--duration", "0.5"]
     assert main([*base, "--controllers", "groundhook:c_ground=20000"]) == 2
     err = capsys.readouterr().err
-    assert "Groundhook(c_ground=20000.0" in err and "the closed loop is unstable" in err
+    # the law in words (it had been its repr, "Groundhook(c_ground=20000.0, actuator=...")
+    assert "groundhook: F = " in err and "c_ground = 20000 N s/m" in err
+    assert "Groundhook(" not in err and "the closed loop is unstable" in err
     assert main([*base, "--f-max", "2000", "--controllers", "groundhook:c_ground=20000"]) == 0
     err = capsys.readouterr().err
     assert "ridecast compare: warning: " in err and "only the force limit f_max bounds" in err

@@ -365,7 +365,7 @@ def _check_stability(the_plant: Plant, laws: Feedback, controller: Controller) -
     if growth is None:
         return
     text = (
-        f"{controller_label(controller)} on {the_plant.model.name}: the closed loop is "
+        f"{controller_description(controller)}, on {the_plant.model.name}: the closed loop is "
         f"unstable, a mode grows as exp({growth:.3g} t), t in s (eigenvalues of the loop "
         f"without its limits{', with the actuator lag' if np.any(lagged) else ''}); lower "
         "the gains (a groundhook or hybrid force reacts on the body; an LQR's force_weight "
