@@ -124,17 +124,27 @@ def test_round_trip(records, rig_dir):
     assert back.sample_rate == pytest.approx(200.0, rel=1e-12)
 
 
-def test_units_in_g_and_mm(rig_dir):
+def _front_left_in_g_and_mm(rig_dir):
+    """The front_left record as read, and its file's header and table with sprung_acc in g
+    and travel in mm (to be written back by the test)."""
     path = rig_dir / "front_left.csv"
     original = rig.read_rig(rig_dir).corners["front_left"]
-    lines = path.read_text().splitlines()
-    header = lines[1].split(",")
+    header = path.read_text().splitlines()[1].split(",")
     table = np.loadtxt(path, delimiter=",", skiprows=2)
     table[:, header.index("sprung_acc")] /= GRAVITY
     table[:, header.index("travel")] *= 1e3
+    return path, original, header, table
+
+
+def _write_table(path, header, table):
     with open(path, "w") as handle:
-        handle.write(lines[1] + "\n")
+        handle.write(",".join(header) + "\n")
         np.savetxt(handle, table, delimiter=",", fmt="%.12g")
+
+
+def test_units_in_g_and_mm(rig_dir):
+    path, original, header, table = _front_left_in_g_and_mm(rig_dir)
+    _write_table(path, header, table)
     text = (rig_dir / "rig.toml").read_text()
     text = text.replace(
         '[corners.front_left.units]\ntime = "s"\nroad = "m"\nsprung_acc = "m/s^2"',
@@ -151,39 +161,28 @@ def test_units_in_the_header(rig_dir):
     """A lab file names its columns' units in the header (``travel [mm]``): read as declared
     in rig.toml would be (the header had been refused, one "unknown column" per column);
     a unit not allowed, or one rig.toml contradicts, is an error naming the column."""
-    path = rig_dir / "front_left.csv"
-    original = rig.read_rig(rig_dir).corners["front_left"]
-    lines = path.read_text().splitlines()
-    header = lines[1].split(",")
-    table = np.loadtxt(path, delimiter=",", skiprows=2)
-    table[:, header.index("sprung_acc")] /= GRAVITY
-    table[:, header.index("travel")] *= 1e3
+    path, original, header, table = _front_left_in_g_and_mm(rig_dir)
     named = [
         {"sprung_acc": "Sprung_Acc [g]", "travel": "travel (mm)", "time": "time [s]"}.get(c, c)
         for c in header
     ]
 
-    def write(names: list[str]) -> None:
-        with open(path, "w") as handle:
-            handle.write(",".join(names) + "\n")
-            np.savetxt(handle, table, delimiter=",", fmt="%.12g")
-
     text = (rig_dir / "rig.toml").read_text()
     start = text.index("[corners.front_left.units]")
     stop = text.index("[corners.front_right]")
     (rig_dir / "rig.toml").write_text(text[:start] + text[stop:])  # no units declared
-    write(named)
+    _write_table(path, named, table)
     back = rig.read_rig(rig_dir).corners["front_left"]
     # the file's %.12g: 5e-12 relative
     np.testing.assert_allclose(back.sprung_acc, original.sprung_acc, rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(back.travel, original.travel, rtol=1e-10, atol=1e-15)
-    write([c.replace("(mm)", "(inch)") for c in named])
+    _write_table(path, [c.replace("(mm)", "(inch)") for c in named], table)
     with pytest.raises(InputError, match=r"column 'travel \(inch\)': unit 'inch' must be 'm' or"):
         rig.read_rig(rig_dir)
     (rig_dir / "rig.toml").write_text(
         text[:start] + '[corners.front_left.units]\ntravel = "m"\n\n' + text[stop:]
     )
-    write(named)
+    _write_table(path, named, table)
     with pytest.raises(InputError, match=r"'travel \(mm\)' says 'mm', rig.toml declares travel"):
         rig.read_rig(rig_dir)
 
