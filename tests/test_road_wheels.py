@@ -396,3 +396,29 @@ def test_a_road_file_too_coarse_for_the_wheel_hop_warns(tmp_path, wu2020):
     with pytest.warns(RidecastWarning, match=r"at 5 m/s its road reaches .* = 10 Hz") as seen:
         road_wheel_inputs(wu2020, 5.0, 1.0, dt=0.001, road_file=fine)
     assert "mm?" not in str(seen[0].message)
+
+
+def test_a_road_file_in_the_wrong_units_is_asked_about_them(tmp_path, wu2020):
+    # Heights in mm had run with only a lift-off warning (heave RMS 1544 m/s^2), distances in
+    # km had stopped at "too short": ridecast road --input asks about both of the same
+    # files; simulate --road-file now does too. A class H road (0.49 m RMS) is not asked.
+    from ridecast.errors import RidecastWarning
+
+    road = iso8608_profile("C", 60.0, 0.05, seed=1)
+    in_mm = tmp_path / "mm.csv"
+    RoadProfile(road.distance, road.left * 1e3, road.right * 1e3).to_csv(in_mm)
+    with pytest.warns(
+        RidecastWarning, match=r"its (left|right) track varies by 1\d\.\d m RMS"
+    ) as seen:
+        road_wheel_inputs(wu2020, 20.0, 1.0, dt=0.001, road_file=in_mm)
+    assert "heights in mm?" in str(seen[0].message)
+    in_km = tmp_path / "km.csv"
+    RoadProfile(road.distance / 1e3, road.left, road.right).to_csv(in_km)
+    with pytest.warns(RidecastWarning, match=r"every 5e-05 m, .*distances in km\?"):
+        with pytest.raises(InputError):  # 60 m in km is 0.06 m: too short, as before
+            road_wheel_inputs(wu2020, 20.0, 1.0, dt=0.001, road_file=in_km)
+    rough = tmp_path / "h.csv"
+    iso8608_profile("H", 300.0, 0.05, seed=1).to_csv(rough)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RidecastWarning)
+        road_wheel_inputs(wu2020, 20.0, 1.0, dt=0.001, road_file=rough)

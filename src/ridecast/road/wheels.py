@@ -408,6 +408,43 @@ MAX_ROAD_SPACING = 0.05
 MIN_ROAD_FILE_FREQUENCY = 15.0
 
 
+#: RMS [m] of a road file's track about its straight line above which the heights are asked
+#: whether they are in mm: a generated class H road, ISO 8608's roughest, has 0.49 m (0.7 m
+#: at the class's upper limit); a class C road's 0.016 m in mm reads 16.
+ROAD_FILE_MAX_RMS = 1.0
+
+
+def _warn_road_file_units(profile: RoadProfile) -> None:
+    """Warn when a road file's units look slipped, as ``ridecast road --input`` asks of the
+    same file: heights far rougher than any road (:data:`ROAD_FILE_MAX_RMS`: in mm?), a
+    spacing finer than profiles are sampled (distances in km?)."""
+    import warnings
+
+    from ridecast.errors import RidecastWarning, user_stacklevel
+    from ridecast.road.analysis import UNIT_HINT_SPACING
+
+    hints = []
+    distance = profile.distance
+    for name in ("left", "right"):
+        heights = getattr(profile, name)
+        slope, intercept = np.polyfit(distance, heights, 1)
+        rms = float(np.sqrt(np.mean((heights - slope * distance - intercept) ** 2)))
+        if rms > ROAD_FILE_MAX_RMS:
+            hints.append(
+                f"its {name} track varies by {rms:.3g} m RMS about its straight line, rougher "
+                f"than any road (ISO 8608 class H: about 0.5 m): heights in mm? (they must "
+                "be in m)"
+            )
+    spacing = float(np.min(np.diff(distance)))
+    if spacing < UNIT_HINT_SPACING:
+        hints.append(
+            f"it is sampled every {spacing:.3g} m, finer than road profiles are "
+            f"({UNIT_HINT_SPACING * 1e3:g} mm and more): distances in km? (they must be in m)"
+        )
+    for hint in hints:
+        warnings.warn(f"the road file: {hint}", RidecastWarning, stacklevel=user_stacklevel())
+
+
 def _warn_coarse_road_file(profile: RoadProfile, speed: float) -> None:
     """Warn when a road file's spacing leaves the wheel hop without road content at
     ``speed`` (:data:`MIN_ROAD_FILE_FREQUENCY`): the run goes on, on a road smoother than
@@ -496,6 +533,7 @@ def road_wheel_inputs(
     wheelbase = _wheelbase(vehicle)
     if road_file is not None:
         profile = read_road_csv(road_file)
+        _warn_road_file_units(profile)
         _warn_coarse_road_file(profile, speed)
         return wheel_inputs(profile, vehicle, speed, duration, dt)
     track_width = getattr(vehicle, "track_width", None)
