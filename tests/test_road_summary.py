@@ -309,3 +309,14 @@ def test_a_road_whose_nyquist_frequency_is_the_fit_bands_end_is_sampled_too_coar
     )
     warning = road_summary(short, band=(0.011, 0.05))["warnings"][0]
     assert warning.startswith("the road is too short for its roughness"), warning
+
+
+def test_a_profile_not_uniformly_spaced_says_where():
+    # One dropped sample in a long file had been "not uniformly spaced; resample it", with
+    # nothing to find it by; the step furthest from the median is named with its distance.
+    road = iso8608_profile("C", 100.0, 0.05, seed=1)
+    keep = np.ones(road.distance.size, dtype=bool)
+    keep[1234] = False  # then sample 1235, counted from 1, follows a double step
+    gappy = RoadProfile(road.distance[keep], road.left[keep], road.right[keep])
+    with pytest.raises(InputError, match=r"median 0\.05 m: 0\.1 m after 61\.65 m, sample 1235\)"):
+        road_summary(gappy)

@@ -53,8 +53,14 @@ COHERENCE_SEGMENTS = 16
 def _uniform_spacing(profile: RoadProfile) -> float:
     spacing = profile.spacing
     if spacing is None:
+        # where: in a file of 200 000 lines one dropped sample had been said of the whole
+        steps = np.diff(profile.distance)
+        median = float(np.median(steps))
+        index = int(np.argmax(np.abs(steps - median)))
         raise InputError(
-            "the profile's distance is not uniformly spaced; resample it before a PSD estimate"
+            "the profile's distance is not uniformly spaced (the step furthest from the "
+            f"median {median:.6g} m: {steps[index]:.6g} m after {profile.distance[index]:.10g} "
+            f"m, sample {index + 2}); resample it before a PSD estimate"
         )
     return spacing
 
