@@ -79,6 +79,17 @@ def wrong_delimiter(header: list[str]) -> str | None:
     return None
 
 
+def without_trailing_comma(fields: list[str], header: list[str] | None) -> list[str]:
+    """A CSV line's ``fields`` without a spreadsheet's trailing comma: its empty last field
+    dropped on the header (``header`` None) or on a row with one field more than the
+    ``header``. A row's empty last value under a column stays, a gap for the reader to name
+    ("0.1,0.001," had read "2 fields, the header has 3", as a row cut short)."""
+    trailing = len(fields) > 1 and not fields[-1].strip()
+    if trailing and (header is None or len(fields) > len(header)):
+        return fields[:-1]
+    return fields
+
+
 def output_file_problems(
     path: str, option: str = "--out", extensions: tuple[str, ...] | None = None
 ) -> list[str]:

@@ -76,7 +76,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ridecast.checks import TIME_STEP_TOLERANCE, uneven_step
 from ridecast.errors import InputError
-from ridecast.files import wrong_delimiter
+from ridecast.files import without_trailing_comma, wrong_delimiter
 from ridecast.names import RIG_SAMPLE_INTERVAL
 from ridecast.simulate import static_state
 from ridecast.vehicle import CORNERS, Vehicle
@@ -558,10 +558,7 @@ def _read_corner_csv(
     for number, row in enumerate(csv.reader(text.splitlines()), start=1):
         if not row or all(not cell.strip() for cell in row) or row[0].lstrip().startswith("#"):
             continue
-        if len(row) > 1 and not row[-1].strip() and (header is None or len(row) > len(header)):
-            # A spreadsheet's trailing comma, as road files take it (it had been refused as
-            # "unknown column ''"); a row's empty last value under a column stays a gap
-            row = row[:-1]
+        row = without_trailing_comma(row, header)  # as road files read it
         if header is None:
             header, units = _header(row, declared, f"{name} line {number}", problems)
             header_line = number

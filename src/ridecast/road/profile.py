@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ridecast.errors import InputError
-from ridecast.files import wrong_delimiter
+from ridecast.files import without_trailing_comma, wrong_delimiter
 from ridecast.road.spectrum import as_float
 
 REQUIRED_COLUMNS = ("distance", "left", "right")
@@ -249,14 +249,9 @@ def _rounding(values: NDArray[np.float64], largest: float) -> float:
 
 def _fields(line: str, header: list[str] | None) -> list[str]:
     """The comma-separated fields of a line, quoted or not (RFC 4180), a trailing comma's
-    empty field dropped: on the header, or on a row with one field more than the
-    ``header``. A row's empty last value under a column stays a gap ("right = '' is not a
-    number"; "0.1,0.001," had read "2 fields, the header has 3", as a row cut short)."""
+    empty field dropped (:func:`ridecast.files.without_trailing_comma`)."""
     fields = [item.strip() for item in next(csv.reader([line], skipinitialspace=True))]
-    trailing = len(fields) > 1 and fields[-1] == ""
-    if trailing and (header is None or len(fields) > len(header)):
-        return fields[:-1]
-    return fields
+    return without_trailing_comma(fields, header)
 
 
 def read_road_csv(path: str | Path) -> RoadProfile:
