@@ -1147,8 +1147,7 @@ def simulate(
 def run_attributes(model: Any, speed: float) -> dict[str, Any]:
     """What a response's attributes (and a command's JSON run block) say of its run:
     ridecast's version, the model, its vehicle (name and source: preset or absolute file
-    path), the speed [m/s]; for a quarter car also its corner and sprung mass [kg], without
-    which the run cannot be repeated (``--sprung-mass`` overrides the corner mass)."""
+    path), the speed [m/s]; for a quarter car also :func:`quarter_attributes`."""
     from ridecast import __version__
 
     vehicle = getattr(model, "vehicle", None)
@@ -1159,10 +1158,15 @@ def run_attributes(model: Any, speed: float) -> dict[str, Any]:
         "vehicle_source": getattr(vehicle, "source", ""),
         "speed": float(speed),
     }
-    if attrs["model"] == "quarter":
-        attrs["corner"] = model.corners[0]
-        attrs["sprung_mass"] = float(model.sprung_mass)
-    return attrs
+    return attrs | quarter_attributes(model)
+
+
+def quarter_attributes(model: Any) -> dict[str, Any]:
+    """A quarter car's ``corner`` and ``sprung_mass`` [kg] (``--sprung-mass`` overrides the
+    corner mass, so the name alone does not say which car ran); empty for other models."""
+    if getattr(model, "name", "") != "quarter":
+        return {}
+    return {"corner": model.corners[0], "sprung_mass": float(model.sprung_mass)}
 
 
 def _kept_loads(loads: dict[str, float], channels: Sequence[str]) -> dict[str, float]:

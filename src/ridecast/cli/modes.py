@@ -32,11 +32,14 @@ def run(args: argparse.Namespace) -> int:
     model = build_model(args)
     found = modes(model)
     if args.json:
-        document = {"model": model.name, "dofs": model.dofs}
-        if model.name == "quarter":  # which corner, on which mass (--sprung-mass)
-            document["corner"] = model.corners[0]
-            document["sprung_mass"] = float(model.sprung_mass)
-        document["modes"] = [mode.to_dict() for mode in found]
+        from ridecast.simulate import quarter_attributes
+
+        document = {
+            "model": model.name,
+            "dofs": model.dofs,
+            **quarter_attributes(model),
+            "modes": [mode.to_dict() for mode in found],
+        }
         print(json.dumps(document, indent=2, allow_nan=False))
         return 0
     title = f"{model.vehicle.name}: {model.name}, {model.n_dofs} DOF"
