@@ -118,8 +118,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ridecast.errors import InputError, RidecastWarning, user_stacklevel
+from ridecast.models import GRAVITY
 from ridecast.names import FORECAST_METHODS
-from ridecast.rig import GRAVITY, RigRecords
+from ridecast.rig import RigRecords
 from ridecast.road import spline_rate
 from ridecast.vehicle import CORNERS, PAPER_CORNER_INDEX, Vehicle
 
@@ -519,7 +520,7 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
             mean = float(np.mean(values))
             spread = float(np.std(values))
             if abs(mean) > offset_ratio * spread:
-                hint = " (gravity left in?)" if abs(abs(mean) - 9.80665) < 0.5 else ""
+                hint = " (gravity left in?)" if abs(abs(mean) - GRAVITY) < 0.5 else ""
                 warnings.append(
                     f"{corner}: {name} has a mean of {mean:.3g} m/s^2, {abs(mean) / spread:.3g} "
                     f"times its RMS about the mean{hint}; a mass vibrating about rest has a "

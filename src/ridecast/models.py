@@ -42,7 +42,7 @@ from ridecast.vehicle import CORNERS, Corner, Vehicle, check_corner, check_mass
 if TYPE_CHECKING:
     import control
 
-#: Standard gravity. [m/s^2]
+#: Standard gravity, the value of 1 g. [m/s^2]
 GRAVITY = 9.80665
 
 

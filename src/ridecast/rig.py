@@ -77,12 +77,10 @@ from numpy.typing import ArrayLike, NDArray
 from ridecast.checks import TIME_STEP_TOLERANCE, uneven_step
 from ridecast.errors import InputError
 from ridecast.files import without_trailing_comma, wrong_delimiter
+from ridecast.models import GRAVITY
 from ridecast.names import RIG_SAMPLE_INTERVAL
 from ridecast.simulate import static_state
 from ridecast.vehicle import CORNERS, Vehicle
-
-#: Standard gravity, the value of 1 g. [m/s^2]
-GRAVITY = 9.80665
 
 #: Required CSV columns, in the order written.
 REQUIRED_COLUMNS = ("time", "road", "sprung_acc", "unsprung_acc", "travel")
