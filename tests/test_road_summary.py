@@ -320,3 +320,12 @@ def test_a_profile_not_uniformly_spaced_says_where():
     gappy = RoadProfile(road.distance[keep], road.left[keep], road.right[keep])
     with pytest.raises(InputError, match=r"median 0\.05 m: 0\.1 m after 61\.65 m, sample 1235\)"):
         road_summary(gappy)
+
+
+def test_mismatched_tracks_and_estimates_are_input_errors():
+    # Both were bare numpy errors ("operands could not be broadcast", a boolean index of
+    # the wrong length) that named neither argument.
+    with pytest.raises(InputError, match=r"^left track has shape \(100,\) and right \(90,\)"):
+        track_coherence(np.zeros(100), np.zeros(90), 0.1)
+    with pytest.raises(InputError, match=r"^spatial_frequency has shape \(4,\) and psd \(3,\)"):
+        fit_iso8608([0.1, 0.2, 0.3, 0.4], [1.0, 1.0, 1.0])

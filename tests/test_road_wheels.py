@@ -21,6 +21,7 @@ from ridecast.road import (
     rig_inputs,
     rig_pattern,
     road_wheel_inputs,
+    sample_track,
     sine_road,
     sine_signal,
     step,
@@ -422,3 +423,18 @@ def test_a_road_file_in_the_wrong_units_is_asked_about_them(tmp_path, wu2020):
     with warnings.catch_warnings():
         warnings.simplefilter("error", RidecastWarning)
         road_wheel_inputs(wu2020, 20.0, 1.0, dt=0.001, road_file=rough)
+
+
+def test_sample_track_interpolates_inside_and_refuses_to_extrapolate():
+    distance = np.array([0.0, 1.0, 3.0])
+    track = np.array([0.0, 0.01, -0.01])
+    value, slope = sample_track(distance, track, np.array([0.5, 2.0, 3.0]))
+    np.testing.assert_allclose(value, [0.005, 0.0, -0.01], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(slope, [0.01, -0.01, -0.01], rtol=0, atol=1e-15)
+    # 3.5 m had been extrapolated along the last segment (-0.015 m) without a word.
+    with pytest.raises(InputError, match=r"^position 3.5 m lies outside the track's 0..3 m"):
+        sample_track(distance, track, np.array([1.0, 3.5]))
+    with pytest.raises(InputError, match=r"strictly increasing"):
+        sample_track(np.array([0.0, 1.0, 1.0]), track, np.array([0.5]))
+    with pytest.raises(InputError, match=r"^track has shape \(2,\)"):
+        sample_track(distance, track[:2], np.array([0.5]))

@@ -149,6 +149,11 @@ def fit_iso8608(
     band = check_band(band, name="fit band")
     n = np.asarray(spatial_frequency, dtype=float)
     g = np.asarray(psd, dtype=float)
+    if n.ndim != 1 or g.shape != n.shape:
+        raise InputError(
+            f"spatial_frequency has shape {n.shape} and psd {g.shape}: give one PSD estimate "
+            "per spatial frequency, both one-dimensional"
+        )
     inside = (n >= band[0]) & (n <= band[1]) & (n > 0.0)
     if np.count_nonzero(inside) < 3:
         raise InputError(
@@ -208,6 +213,11 @@ def track_coherence(
     dx = _check_spacing(dx)
     a = np.asarray(left, dtype=float)
     b = np.asarray(right, dtype=float)
+    if a.shape != b.shape or a.ndim == 0:
+        raise InputError(
+            f"left track has shape {a.shape} and right {b.shape}: give two tracks of the same "
+            "shape, sampled at the same distances"
+        )
     nperseg = _segment_length(a.shape[-1], dx, resolution)
     options = {
         "fs": 1.0 / dx,

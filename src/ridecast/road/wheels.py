@@ -135,7 +135,23 @@ def sample_track(
     slope
         dz/ds of the interpolant on the segment holding each position, shape (..., *P). [-]
     """
-    return _interpolate(track, _segments(distance, position))
+    distance = np.asarray(distance, dtype=float)
+    position = np.asarray(position, dtype=float)
+    if distance.ndim != 1 or distance.size < 2 or np.any(np.diff(distance) <= 0.0):
+        raise InputError("distance must be one-dimensional and strictly increasing, 2 or more")
+    if np.shape(track)[-1:] != distance.shape:
+        raise InputError(
+            f"track has shape {np.shape(track)}: its last axis must hold the {distance.size} "
+            "heights at the sample distances"
+        )
+    snap = 1e-9 * float(np.min(np.diff(distance)))  # as _segments rounds onto a sample
+    outside = (position < distance[0] - snap) | (position > distance[-1] + snap)
+    if np.any(outside):
+        raise InputError(
+            f"position {float(position[outside].flat[0]):g} m lies outside the track's "
+            f"{distance[0]:g}..{distance[-1]:g} m: sample_track does not extrapolate"
+        )
+    return _interpolate(np.asarray(track, dtype=float), _segments(distance, position))
 
 
 def _interpolate(
