@@ -489,6 +489,39 @@ def test_a_dataset_from_elsewhere_is_read_whatever_its_dimension_order(tmp_path)
         Response.from_xarray(xr.Dataset({"x": ("sample", seat)}))
 
 
+def test_a_dataset_in_other_units_is_refused_and_a_cf_time_read_in_seconds(tmp_path):
+    # Values are read as SI: a seat record in g had been weighted as m/s^2 (9.81 times too
+    # small a comfort figure), and a CF time ("seconds since ...", which xarray decodes to
+    # dates) had been read as nanoseconds since 1970, fs = 1e-7 Hz.
+    xr = pytest.importorskip("xarray")
+    time = np.arange(200) * 0.01
+    seat = np.sin(2 * np.pi * 5.0 * time)
+
+    def dataset(seat_units: str, time_units: str = "s", other: str = "g") -> xr.Dataset:
+        return xr.Dataset(
+            {
+                "seat_acc": ("time", seat, {"units": seat_units}),
+                "sensor_3": ("time", seat, {"units": other}),  # not a ridecast name: not read
+            },
+            coords={"time": ("time", time, {"units": time_units})},
+        )
+
+    with pytest.raises(
+        InputError,
+        match=r"^Response: variable 'seat_acc' has units 'g'; ridecast reads it in m/s\^2 "
+        r"\(SI\): convert it first \(1 g = 9.80665 m/s\^2\)$",
+    ):
+        Response.from_xarray(dataset("g"))
+    with pytest.raises(InputError, match=r"variable 'time' has units 'ms'.*1 ms = 0.001 s"):
+        Response.from_xarray(dataset("m/s^2", time_units="ms"))
+    for spelling in ("m s-2", "m/s2", "m s**-2", "M/S^2", "m.s-2"):
+        assert np.array_equal(Response.from_xarray(dataset(spelling))["seat_acc"][0], seat)
+    dataset("m s-2", time_units="seconds since 2026-12-16").to_netcdf(tmp_path / "cf.nc")
+    record = Response.from_netcdf(tmp_path / "cf.nc")
+    np.testing.assert_allclose(record.time, time, rtol=0, atol=1e-9)  # ns resolution
+    assert record.fs == pytest.approx(100.0)
+
+
 @pytest.mark.parametrize("name", ["r.nc", "r.csv"])
 def test_files_keep_the_attributes(tmp_path, name):
     # simulate() stores the static tyre loads as a dict (the dynamic load coefficient needs

@@ -68,6 +68,7 @@ import glob
 import json
 import math
 import os
+import re
 import threading
 import warnings
 from collections.abc import Callable, Iterator, Sequence
@@ -638,6 +639,60 @@ def channel_unit(name: str) -> str:
     return "m"
 
 
+#: Ends of ridecast channel names whose SI unit :func:`channel_unit` knows for certain (a
+#: name from elsewhere, e.g. ``accel_z``, says nothing of its unit).
+_UNIT_SUFFIXES = ("_acc", "_velocity", "_force", "_power", "_travel", "_road")
+
+#: Hints for units met in records from elsewhere: how to bring them to SI.
+_UNIT_HINTS = {
+    "g": "1 g = 9.80665 m/s^2",
+    "mm": "1 mm = 0.001 m",
+    "cm": "1 cm = 0.01 m",
+    "ms": "1 ms = 0.001 s",
+    "kn": "1 kN = 1000 N",
+    "deg": "1 deg = pi/180 rad",
+    "deg/s": "1 deg/s = pi/180 rad/s",
+    "deg/s^2": "1 deg/s^2 = pi/180 rad/s^2",
+    "mm/s": "1 mm/s = 0.001 m/s",
+}
+
+
+def canonical_unit(unit: str) -> str:
+    """A unit's text in one spelling: ``m s-2``, ``m/s2``, ``m/s**2``, ``m·s^-2`` (CF and
+    UDUNITS spellings included) all read ``m/s^2``; lower case."""
+    text = " ".join(unit.strip().lower().replace("**", "^").replace("·", " ").split())
+    text = text.replace("²", "^2").replace(" / ", "/").replace("*", " ")
+    match = re.fullmatch(r"([a-z]+)\s*/\s*([a-z]+)\^?([0-9]?)", text) or re.fullmatch(
+        r"([a-z]+)[ .]([a-z]+)\^?-([0-9])", text
+    )
+    if match is None:
+        return text
+    numerator, denominator, power = match.groups()
+    return f"{numerator}/{denominator}" + (f"^{power}" if power not in ("", "1") else "")
+
+
+def _check_unit(name: str, attributes: dict[str, Any]) -> None:
+    """Refuse a NetCDF variable whose ``units`` attribute is not the SI unit ridecast reads
+    for it (only names whose unit is certain: ``time`` and ridecast's channel names)."""
+    unit = attributes.get("units")
+    if not isinstance(unit, str) or not unit.strip():
+        return
+    if name == "time":
+        expected = "s"
+    elif name.endswith(_UNIT_SUFFIXES) or name in ("roll", "pitch", "yaw"):
+        expected = channel_unit(name)
+    else:
+        return
+    found = canonical_unit(unit)
+    if found == canonical_unit(expected) or (expected == "N" and found == "newton"):
+        return
+    hint = _UNIT_HINTS.get(found)
+    raise InputError(
+        f"Response: variable {name!r} has units {unit!r}; ridecast reads it in {expected} "
+        f"(SI): convert it first" + (f" ({hint})" if hint else "")
+    )
+
+
 def _check_uniform_time(time: NDArray[np.float64]) -> None:
     """A response's time: 1-D, finite, increasing in steps equal to within
     :data:`ridecast.checks.TIME_STEP_TOLERANCE` of their median, since :attr:`Response.fs`
@@ -771,13 +826,20 @@ class Response:
     @classmethod
     def from_xarray(cls, dataset) -> Response:
         """Back from :meth:`to_xarray` (or a NetCDF file opened with xarray), attributes as
-        they were (from their JSON copy; a file from elsewhere keeps its own attributes)."""
+        they were (from their JSON copy; a file from elsewhere keeps its own attributes).
+
+        Values are read as SI: a ``units`` attribute that says otherwise on ``time`` or on a
+        channel with a ridecast name (``seat_acc`` in ``g``) is refused, spellings such as
+        ``m s-2`` accepted (:func:`canonical_unit`). A CF time (``seconds since ...``,
+        decoded by xarray to dates) counts from its first sample."""
         if "time" not in dataset.variables:
             raise InputError("Response: the dataset has no 'time' coordinate [s]")
         channels = [str(name) for name in dataset.data_vars]
+        _check_unit("time", dict(dataset["time"].attrs))
         rows = []
         for name in channels:  # (realization, time) in any order, or (time,): one record
             variable = dataset[name]
+            _check_unit(name, dict(variable.attrs))
             dims = tuple(variable.dims)
             if dims == ("time",):
                 rows.append(np.asarray(variable.values)[None])
@@ -796,7 +858,12 @@ class Response:
             attrs = json.loads(attrs[ATTRS_KEY])
         else:  # a file from elsewhere, or from ridecast before ATTRS_KEY: dicts as JSON text
             attrs = {key: _json_object_or_value(value) for key, value in attrs.items()}
-        return cls(np.asarray(dataset["time"].values), channels, values, attrs)
+        time = np.asarray(dataset["time"].values)
+        if time.dtype.kind == "M" and time.size:  # CF "seconds since ...", decoded by xarray
+            time = time - time[0]
+        if time.dtype.kind in "mM":
+            time = time / np.timedelta64(1, "s")
+        return cls(time, channels, values, attrs)
 
     @classmethod
     def from_netcdf(cls, path: str | Path) -> Response:
