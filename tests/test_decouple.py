@@ -260,3 +260,30 @@ def test_models_corner_masses_unchanged_api():
     }  # fmt: skip
     for masses in (dc.decoupling_report(vehicle).corner_masses, models.corner_masses(vehicle)):
         assert masses == pytest.approx(by_hand, rel=EXACT)
+
+
+def test_signed_coordinates_for_distances_are_refused():
+    # The lengths are distances from the CG (> 0), as l_f, l_r, l_1, l_2 in the paper; the
+    # ISO coordinates of the rear axle (x = -l_r) and the right wheels (y = -l_1) are
+    # negative. Given those, Eqs. 25-28 had returned masses of -inf..+inf (track 0) or
+    # negative masses summing to m_c, and Eqs. 21-24 a decoupled pitch inertia of
+    # I_y + m l_f l_r = 4080.3 kg m^2 that looks plausible: refused, naming the argument.
+    args = (1182.0, 1020.0, 2130.0, 615.0, 1.1, -1.5, 0.8, 0.8)
+    for function in (dc.decoupled_inertias, dc.dynamic_indices):
+        with pytest.raises(InputError, match=r"cg_to_rear_axle = -1\.5: must be"):
+            function(*args)
+    with pytest.raises(InputError, match=r"cg_to_right_wheels = -0\.8: must be"):
+        dc.equivalent_corner_masses(1182.0, 1.1, 1.5, 0.8, -0.8)
+    with pytest.raises(InputError, match=r"cg_to_rear_axle = -1\.5: must be"):
+        dc.corner_positions(1.1, -1.5, 0.8, 0.8)
+    with pytest.raises(InputError, match=r"cg_to_front_axle = 0\.0: must be"):
+        dc.dynamic_indices(1182.0, 1020.0, 2130.0, 615.0, 0.0, 1.5, 0.8, 0.8)  # was 1/0
+    with pytest.raises(InputError, match=r"roll_inertia = 0\.0: must be"):
+        dc.corner_accelerance(1182.0, 0.0, 2130.0, 1.1, 1.5, 0.8, 0.8)  # was 1/0
+    with pytest.raises(InputError, match=r"mass = -1182\.0: must be"):
+        dc.RigidBody(-1182.0, 1020.0, 2130.0, 615.0, 1.1, 1.5, 0.8, 0.8)
+    with pytest.raises(InputError, match=r"mass = nan: must be"):
+        dc.equivalent_corner_masses(float("nan"), 1.1, 1.5, 0.8, 0.8)
+    # Positive values, numpy scalars too, still go through.
+    masses = dc.equivalent_corner_masses(np.float64(1182.0), 1.1, 1.5, np.float64(0.8), 0.8)
+    assert masses.sum() == pytest.approx(1182.0, rel=EXACT)

@@ -88,6 +88,7 @@ from typing import Any
 
 import numpy as np
 
+from ridecast.checks import real_array
 from ridecast.errors import InputError
 from ridecast.vehicle import CORNERS, PAPER_CORNER_INDEX, Vehicle, impossible_inertias
 
@@ -157,6 +158,34 @@ def from_paper_order(values: Any, axis: int = 0) -> np.ndarray:
 # --------------------------------------------------------------------------------------------
 # Parameters
 
+#: Unit of each body parameter the functions here take, for their error messages.
+_UNITS = {
+    "mass": "kg",
+    "roll_inertia": "kg m^2",
+    "pitch_inertia": "kg m^2",
+    "yaw_inertia": "kg m^2",
+    "cg_to_front_axle": "m",
+    "cg_to_rear_axle": "m",
+    "cg_to_left_wheels": "m",
+    "cg_to_right_wheels": "m",
+}
+
+
+def _check_positive(**values: Any) -> None:
+    """InputError naming the first of ``values`` (names of :data:`_UNITS`) that is not a
+    finite number > 0. The lengths are distances from the CG (the paper's l_f, l_r, l_2,
+    l_1), not ISO coordinates: the rear axle's x and the right wheels' y are negative, and
+    given as lengths they had made Eqs. 21-28 silent nonsense (masses of -inf..+inf)."""
+    for name, value in values.items():
+        array = real_array(value, name, f"numbers [{_UNITS[name]}]")
+        if not np.all(np.isfinite(array) & (array > 0)):
+            distance = (
+                " (a distance from the CG, not a signed coordinate)" if _UNITS[name] == "m" else ""
+            )
+            raise InputError(
+                f"{name} = {value!r}: must be a finite number > 0 [{_UNITS[name]}]{distance}"
+            )
+
 
 @dataclass(frozen=True)
 class RigidBody:
@@ -184,6 +213,9 @@ class RigidBody:
     seat_x: float | None = None
     seat_y: float | None = None
     force_heights: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        _check_positive(**{name: getattr(self, name) for name in _UNITS})
 
     @property
     def has_seat(self) -> bool:
@@ -239,7 +271,17 @@ def corner_positions(
     cg_to_left_wheels: float,
     cg_to_right_wheels: float,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(x, y) of the four corners relative to the CG, CORNERS order, ISO 8855. [m]"""
+    """(x, y) of the four corners relative to the CG, CORNERS order, ISO 8855. [m]
+
+    From the distances [m] (> 0) of the CG to the front and rear axles and to the left and
+    right wheels (l_f, l_r, l_2, l_1).
+    """
+    _check_positive(
+        cg_to_front_axle=cg_to_front_axle,
+        cg_to_rear_axle=cg_to_rear_axle,
+        cg_to_left_wheels=cg_to_left_wheels,
+        cg_to_right_wheels=cg_to_right_wheels,
+    )
     x = np.array([cg_to_front_axle, cg_to_front_axle, -cg_to_rear_axle, -cg_to_rear_axle])
     y = np.array([cg_to_left_wheels, -cg_to_right_wheels, cg_to_left_wheels, -cg_to_right_wheels])
     return x, y
@@ -268,6 +310,13 @@ def equivalent_corner_masses(
     >>> equivalent_corner_masses(1182.0, 1.1, 1.5, 0.8, 0.8).round(2).tolist()
     [340.96, 340.96, 250.04, 250.04]
     """
+    _check_positive(
+        mass=mass,
+        cg_to_front_axle=cg_to_front_axle,
+        cg_to_rear_axle=cg_to_rear_axle,
+        cg_to_left_wheels=cg_to_left_wheels,
+        cg_to_right_wheels=cg_to_right_wheels,
+    )
     wheelbase = cg_to_front_axle + cg_to_rear_axle
     track = cg_to_left_wheels + cg_to_right_wheels
     longitudinal = np.array([cg_to_rear_axle, cg_to_rear_axle, cg_to_front_axle, cg_to_front_axle])
@@ -302,6 +351,16 @@ def decoupled_inertias(
     """
     if convention not in ("paper", "textbook"):
         raise InputError(f"convention = {convention!r}: must be 'paper' or 'textbook'")
+    _check_positive(
+        mass=mass,
+        roll_inertia=roll_inertia,
+        pitch_inertia=pitch_inertia,
+        yaw_inertia=yaw_inertia,
+        cg_to_front_axle=cg_to_front_axle,
+        cg_to_rear_axle=cg_to_rear_axle,
+        cg_to_left_wheels=cg_to_left_wheels,
+        cg_to_right_wheels=cg_to_right_wheels,
+    )
     longitudinal = mass * cg_to_front_axle * cg_to_rear_axle
     lateral = mass * cg_to_left_wheels * cg_to_right_wheels
     roll_share = 0.5 if convention == "paper" else 1.0
@@ -338,6 +397,16 @@ def dynamic_indices(
     >>> {k: round(v, 3) for k, v in indices.items()}
     {'pitch': 1.092, 'roll': 1.348, 'yaw': 0.315}
     """
+    _check_positive(
+        mass=mass,
+        roll_inertia=roll_inertia,
+        pitch_inertia=pitch_inertia,
+        yaw_inertia=yaw_inertia,
+        cg_to_front_axle=cg_to_front_axle,
+        cg_to_rear_axle=cg_to_rear_axle,
+        cg_to_left_wheels=cg_to_left_wheels,
+        cg_to_right_wheels=cg_to_right_wheels,
+    )
     longitudinal = mass * cg_to_front_axle * cg_to_rear_axle
     lateral = mass * cg_to_left_wheels * cg_to_right_wheels
     return {
@@ -870,6 +939,7 @@ def corner_accelerance(
     independent quarter cars would have G = diag(1/m_ci). G has rank 3 (the warp pattern is
     its null space), so a rigid body on four corners is never exactly four quarter cars.
     """
+    _check_positive(mass=mass, roll_inertia=roll_inertia, pitch_inertia=pitch_inertia)
     x, y = corner_positions(
         cg_to_front_axle, cg_to_rear_axle, cg_to_left_wheels, cg_to_right_wheels
     )
