@@ -967,7 +967,9 @@ def coupling_measures(
     - ``axle_own_force_fraction`` (front, rear): the same for left-right identical forces
       (the half car in bounce and pitch), which is 1 exactly when the pitch index is 1.
     - ``ideal_own_force_fraction``: ``own_force_fraction`` of the same geometry at pitch and
-      roll dynamic indices 1: the best a rigid body on four corners reaches here.
+      roll dynamic indices 1: about the best worst corner a rigid body on four corners
+      reaches here (a single corner of an asymmetric car may do slightly better at other
+      indices: 0.742 against 0.736 for one reviewed car's front_left).
     """
     lengths = (cg_to_front_axle, cg_to_rear_axle, cg_to_left_wheels, cg_to_right_wheels)
     masses = equivalent_corner_masses(mass, *lengths)

@@ -42,7 +42,11 @@ Methods (:data:`METHODS`)
        relative RMS difference are reported (``details``); they say how far the paper's
        road-proportional pre-estimates are from the measured accelerations (a body
        acceleration is not proportional to the road displacement under it: the
-       pre-estimates have no dynamics).
+       pre-estimates have no dynamics). The paper fits s_j "in the passive mode" and says
+       to give them "a small value" when the suspension is controlled, without a value;
+       ridecast fits them on active rigs too (only ``paper-pre`` depends on them). With no
+       roll input (one track under both sides of a symmetric car) s_4 is undetermined and
+       reads 0.
     4. *Corrected body motion* (the forecast): the body accelerations that make the
        pre-estimated quarter-car accelerations equal the measured ones, sample by sample:
        z''_ci = 2 z''_i,real - F_i / m_ci (Eqs. 29-40 inverted), then Eqs. 6-9 solved for
