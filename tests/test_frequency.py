@@ -288,3 +288,21 @@ def test_waviness_is_checked_for_every_correlation(wu2020, correlation, waviness
 def test_malformed_frequency_arguments_raise_input_error(wu2020, call, message):
     with pytest.raises(InputError, match=message):
         call(models.build(wu2020, "full8"))
+
+
+def test_road_levels_beyond_the_generators_limits_are_refused(wu2020):
+    # The generators refuse G_d(n_0) > 1 m^3 and w > 6 as slips; the frequency route had
+    # taken them: G_d = 256 (class C in the ISO tables' 1e-6 m^3) gave full8 a heave RMS of
+    # 804 m/s^2, w = 20 a quarter car 3.3e6 m/s^2. The Monte Carlo route it stands for
+    # (iso8608_profiles) could not have made either road.
+    model = models.build(wu2020, "full8")
+    with pytest.raises(InputError, match=r"gd0 = 256.0 m\^3: above 1, .*check the units"):
+        output_rms(model, 256.0, 20.0)
+    with pytest.raises(InputError, match=r"gd0 = 5.0 m\^3: above 1"):
+        output_rms(models.build(wu2020, "full14"), "C", 20.0, lateral=5.0)
+    with pytest.raises(InputError, match=r"gd0 = 2.0 m\^3: above 1"):
+        wheel_input_spectrum([1.0], 20.0, 2.0, 2.6, 1.6)
+    with pytest.raises(InputError, match=r"waviness = 20.0: must be in \(0, 6\]"):
+        output_rms(model, "C", 20.0, waviness=20.0)
+    # the limits themselves are taken, as by the generators
+    assert np.isfinite(output_rms(model, 1.0, 20.0, waviness=6.0)["heave_acc"])

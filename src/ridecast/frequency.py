@@ -182,14 +182,17 @@ def road_frequency_response(
 
 
 def _gd0(road: str | float) -> float:
-    from ridecast.road.spectrum import resolve_gd0
+    """G_d(n_0) [m^3] of a class or a value, at most the generators' ``MAX_GD0`` (1 m^3)
+    (:func:`ridecast.road.generate.check_level`: a value in the ISO tables' 1e-6 m^3, 256
+    for class C, had given full8 a heave RMS of 804 m/s^2 while the generators refused it)."""
+    from ridecast.road.generate import check_level
 
     if isinstance(road, str):
         text = road.strip()
         if text.lower().startswith("iso8608:"):
             text = text.split(":", 1)[1]
-        return resolve_gd0(text, None)
-    return resolve_gd0(None, road)
+        return check_level(text, None)
+    return check_level(None, road)
 
 
 def _check_speed(speed: float) -> float:
@@ -208,10 +211,16 @@ def _check_length(name: str, value: float) -> float:
 
 def _check_waviness(waviness: float) -> float:
     """w of the road PSD n^-w, checked for every correlation (the isotropic coherence checked
-    it, "full" and "independent" did not: NaN gave NaN spectra, -1 a PSD rising with n)."""
+    it, "full" and "independent" did not: NaN gave NaN spectra, -1 a PSD rising with n), at
+    most the generators' ``MAX_WAVINESS`` (6; w = 20 had given a quarter car 3.3e6 m/s^2 RMS)."""
+    from ridecast.road.generate import MAX_WAVINESS
+
     value = as_float("waviness", waviness)
-    if not math.isfinite(value) or value <= 0.0:
-        raise InputError(f"waviness = {waviness!r}: must be a positive finite number [-]")
+    if not math.isfinite(value) or not 0.0 < value <= MAX_WAVINESS:
+        raise InputError(
+            f"waviness = {waviness!r}: must be in (0, {MAX_WAVINESS:g}] (ISO 8608: 2; measured "
+            "roads 1.5-3.5) [-]"
+        )
     return value
 
 
@@ -252,12 +261,11 @@ def wheel_input_spectrum(
     numpy.ndarray, complex, shape (n_f, 4, 4)
         S_u[i, j] = E[U_i U_j^*] one-sided, ``CORNERS`` order. [m^2/Hz]
     """
-    from ridecast.road.generate import DEFAULT_BAND, check_band, left_right_coherence
-    from ridecast.road.spectrum import resolve_gd0
+    from ridecast.road.generate import DEFAULT_BAND, check_band, check_level, left_right_coherence
 
     f = _frequencies(frequency_hz)
     v = _check_speed(speed)
-    gd0 = resolve_gd0(None, gd0)
+    gd0 = check_level(None, gd0)  # as the generators: at most MAX_GD0
     wheelbase = _check_length("wheelbase", wheelbase)
     track_width = _check_length("track_width", track_width)
     waviness = _check_waviness(waviness)
