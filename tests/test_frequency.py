@@ -3,9 +3,12 @@ spectra against their identities and against Monte Carlo time simulation."""
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
+from conftest import replace_corners
 from ridecast import models, road
 from ridecast.errors import InputError
 from ridecast.frequency import (
@@ -306,3 +309,66 @@ def test_road_levels_beyond_the_generators_limits_are_refused(wu2020):
         output_rms(model, "C", 20.0, waviness=20.0)
     # the limits themselves are taken, as by the generators
     assert np.isfinite(output_rms(model, 1.0, 20.0, waviness=6.0)["heave_acc"])
+
+
+def test_a_resonance_too_narrow_for_the_grid_warns_and_an_undamped_one_is_refused(wu2020):
+    from scipy import integrate
+
+    from ridecast.errors import RidecastWarning
+
+    # Quarter car with 10 N s/m dampers, no tyre damping: body mode zeta = 0.0014, wheel hop
+    # 0.0017, whose half-power bandwidths (2 zeta in ln f) span 0.5 and 0.6 steps of the
+    # default grid (ln 10 / 400). Its RMS, by quad on the 2-DOF closed form with the peaks as
+    # break points (the ISO 8608 road, class C, 0.011-2.83 cycles/m at 20 m/s):
+    car = replace_corners(wu2020, damping=10.0)
+    model = models.quarter_car(car)
+    spec = car.corners["front_left"]
+    m_s, m_u, k, c, k_t = (
+        model.sprung_mass,
+        spec.unsprung_mass,
+        spec.spring_stiffness,
+        spec.damping,
+        spec.tire_stiffness,
+    )
+    speed = 20.0
+
+    def heave_psd(f):
+        w = 2 * np.pi * f
+        suspension = k + 1j * w * c
+        sprung = -m_s * w**2 + suspension
+        z_u = k_t / (-m_u * w**2 + suspension + k_t - suspension**2 / sprung)
+        return abs(w**2 * suspension / sprung * z_u) ** 2 * road.iso8608_psd(f / speed, "C") / speed
+
+    peaks = [1.2997, 11.964]  # the undamped frequencies, inside each resonance
+    exact = np.sqrt(
+        integrate.quad(heave_psd, 0.011 * speed, 2.83 * speed, points=peaks, limit=2000)[0]
+    )
+    with pytest.warns(RidecastWarning, match=r"zeta = 0.0014 \(and 1 more\).* >= 3282"):
+        coarse = output_rms(model, "C", speed, channels=["heave_acc"])["heave_acc"]
+    assert coarse < 0.9 * exact  # the premise: the default grid misses 17 % here
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the grid asked for is quiet ...
+        fine = output_rms(model, "C", speed, channels=["heave_acc"], points_per_decade=3282)
+    # ... and right: 4 steps per bandwidth, measured 2e-4 at 3.7 steps; 1e-3
+    assert fine["heave_acc"] == pytest.approx(exact, rel=1e-3)
+    # Undamped: the RMS is infinite, whatever the grid (it had given finite numbers).
+    with pytest.raises(InputError, match=r"1.3 Hz \(heave\) is undamped .*\(infinite RMS\)"):
+        output_rms(models.quarter_car(replace_corners(wu2020, damping=0.0)), "C", speed)
+
+
+def test_an_unstable_model_or_one_without_road_inputs_has_no_road_spectrum(wu2020):
+    import dataclasses
+
+    # A statically unstable full14 (soft springs, high CG: test_modal) had given finite
+    # RMS values (roll 0.55 rad/s^2) for a response that grows without bound.
+    soft = replace_corners(wu2020, spring_stiffness=4000.0, roll_center_height=0.0)
+    soft = soft.replace(body=dataclasses.replace(soft.body, cg_height=0.9))
+    unstable = models.full14(soft)
+    assert np.linalg.eigvals(unstable.state_space().A).real.max() > 0  # the premise
+    with pytest.raises(InputError, match=r"'full14' is unstable .* no PSD or RMS"):
+        output_rms(unstable, "C", 20.0)
+    with pytest.raises(InputError, match=r"'full14' is unstable"):
+        output_psd(unstable, "C", 20.0, [1.0])
+    # The body model (forces in, no tyres) had raised numpy's TypeError.
+    with pytest.raises(InputError, match=r"'body' has no road inputs"):
+        output_psd(models.body_model(wu2020), "C", 20.0, [1.0])

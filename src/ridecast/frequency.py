@@ -51,6 +51,14 @@ POINTS_PER_DECADE = 400
 #: resonance's half-power bandwidth, below which the resonance falls between points.
 MIN_POINTS_PER_DECADE = 20
 
+#: Fewest grid steps across a resonance's half-power bandwidth (2 zeta in ln f) for which
+#: :func:`output_rms` is silent; below, it warns. Measured on lightly damped quarter cars
+#: (zeta 4e-4 to 0.04) against ``scipy.integrate.quad``: 3.7 steps 2e-4 relative, 4.9
+#: steps 3e-5; 1.2 to 2 steps 1-2 %; under 0.5 steps 17-90 % (a failed damper, zeta 1e-5,
+#: had given wheel acceleration RMS 1706, 893 and 5738 m/s^2 at 400, 1600 and 6400 points
+#: per decade). The wu2020 presets' least damped mode (full14 yaw, zeta 0.028) has 9.7.
+MIN_STEPS_PER_BANDWIDTH = 4.0
+
 
 def _system(system: Any) -> tuple[NDArray, NDArray, NDArray, NDArray, list[str], list[str]]:
     """(A, B, C, D, input names, output names) from a model, a StateSpace or a 4-tuple."""
@@ -327,6 +335,12 @@ def output_psd(
     f = _frequencies(frequency_hz)
     v = _check_speed(speed)
     vehicle = check_model(model).vehicle
+    if not model.road_inputs:
+        raise InputError(
+            f"model {model.name!r} has no road inputs (the body alone, driven by forces): "
+            "build one on its tyres (quarter, half, full7, full8, full14)"
+        )
+    _check_stable(model)
     width = _check_length(
         "track_width", vehicle.track_width if track_width is None else track_width
     )
@@ -349,6 +363,60 @@ def output_psd(
         )
         total += np.einsum("foi,fij,foj->fo", h_wheel, s_u, h_wheel.conj()).real
     return {name: total[:, i] for i, name in enumerate(names)}
+
+
+def _check_stable(model: Any) -> None:
+    """An InputError if a root of ``model`` diverges: its response to a random road grows
+    without bound, and has no PSD or RMS (the FRF of an unstable system is no steady
+    state; a statically unstable full14 had given finite RMS values)."""
+    from ridecast.modal import modes
+
+    for mode in modes(model):
+        if mode.damping_ratio is not None and mode.damping_ratio < 0:
+            raise InputError(
+                f"model {model.name!r} is unstable (a root at {mode.natural_frequency_hz:.4g} "
+                f"Hz with zeta = {mode.damping_ratio:.3g}, mostly {mode.dominant_dof}): its "
+                "response to a random road grows without bound and has no PSD or RMS"
+            )
+
+
+def _check_resonances(model: Any, f: NDArray[np.float64], points_per_decade: int) -> None:
+    """An InputError for an undamped mode inside the grid ``f`` (its RMS is infinite); a
+    RidecastWarning for a mode whose half-power bandwidth spans fewer than
+    :data:`MIN_STEPS_PER_BANDWIDTH` steps of the log grid (Simpson's rule misses it)."""
+    import warnings
+
+    from ridecast.errors import RidecastWarning, user_stacklevel
+    from ridecast.modal import modes
+
+    _check_stable(model)  # first: a diverging root is no resonance to resolve
+    step = math.log(f[1] / f[0])
+    narrow = []
+    for mode in modes(model):
+        frequency = mode.damped_frequency_hz
+        if mode.damping_ratio is None or not f[0] <= frequency <= f[-1]:
+            continue  # free, overdamped (0 Hz) or outside the road band
+        if mode.damping_ratio == 0.0:
+            raise InputError(
+                f"the mode at {frequency:.4g} Hz ({mode.label}) is undamped and inside the road "
+                f"band ({f[0]:.3g}-{f[-1]:.3g} Hz): its response to a random road is unbounded "
+                "(infinite RMS)"
+            )
+        if 2.0 * mode.damping_ratio < MIN_STEPS_PER_BANDWIDTH * step:
+            narrow.append(mode)
+    if narrow:
+        worst = min(narrow, key=lambda mode: mode.damping_ratio)
+        needed = math.ceil(MIN_STEPS_PER_BANDWIDTH * math.log(10) / (2 * worst.damping_ratio))
+        others = f" (and {len(narrow) - 1} more)" if len(narrow) > 1 else ""
+        warnings.warn(
+            f"output_rms: the mode at {worst.damped_frequency_hz:.4g} Hz ({worst.label}), zeta "
+            f"= {worst.damping_ratio:.2g}{others}, is too lightly damped for "
+            f"{points_per_decade} points per decade: its resonance spans "
+            f"{2 * worst.damping_ratio / step:.2g} grid steps and the RMS may be far off; give "
+            f"points_per_decade >= {needed} (or simulate in time)",
+            RidecastWarning,
+            stacklevel=user_stacklevel(),
+        )
 
 
 def frequency_grid(
@@ -397,7 +465,11 @@ def output_rms(
     by Simpson's rule in ln f on :func:`frequency_grid` (``points_per_decade``, default 400:
     see :data:`POINTS_PER_DECADE` for the resolution). Parameters as :func:`output_psd`,
     except that ``band`` must be finite and above 0 (the integral runs over it on a log
-    grid; the n^-w road PSD's variance diverges without a lower limit).
+    grid; the n^-w road PSD's variance diverges without a lower limit). An undamped mode in
+    the band is an InputError (infinite RMS); one too lightly damped for the grid (fewer
+    than :data:`MIN_STEPS_PER_BANDWIDTH` steps across its half-power bandwidth, e.g. a
+    wheel with a failed damper and no tyre damping) warns, naming the points_per_decade it
+    needs.
 
     Returns
     -------
@@ -405,6 +477,7 @@ def output_rms(
         channel -> RMS. [unit]
     """
     f = frequency_grid(speed, band, points_per_decade)
+    _check_resonances(check_model(model), f, points_per_decade)
     psd = output_psd(
         model,
         road,
