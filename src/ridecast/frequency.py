@@ -54,7 +54,7 @@ MIN_POINTS_PER_DECADE = 20
 #: Fewest grid steps across a resonance's half-power bandwidth (2 zeta in ln f) for which
 #: :func:`output_rms` is silent; below, it warns. Measured on lightly damped quarter cars
 #: (zeta 4e-4 to 0.04) against ``scipy.integrate.quad``: 3.7 steps 2e-4 relative, 4.9
-#: steps 3e-5; 1.2 to 2 steps 1-2 %; under 0.5 steps 17-90 % (a failed damper, zeta 1e-5,
+#: steps 3e-5; 1.2 to 2 steps 1-2 %; under 0.5 steps 17-90 % (a failed damper, zeta 6e-6,
 #: had given wheel acceleration RMS 1706, 893 and 5738 m/s^2 at 400, 1600 and 6400 points
 #: per decade). The wu2020 presets' least damped mode (full14 yaw, zeta 0.028) has 9.7.
 MIN_STEPS_PER_BANDWIDTH = 4.0
