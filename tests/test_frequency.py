@@ -372,3 +372,47 @@ def test_an_unstable_model_or_one_without_road_inputs_has_no_road_spectrum(wu202
     # The body model (forces in, no tyres) had raised numpy's TypeError.
     with pytest.raises(InputError, match=r"'body' has no road inputs"):
         output_psd(models.body_model(wu2020), "C", 20.0, [1.0])
+
+
+def test_quarter_car_rms_under_white_road_velocity_is_the_lyapunov_solution(wu2020):
+    # ISO 8608 with w = 2 is white in road velocity: at speed v the velocity's one-sided PSD
+    # is S_0 = (2 pi)^2 G_d(n_0) n_0^2 v [(m/s)^2/Hz] (G(f) = G_d(f / v) / v times w^2), a
+    # white noise of intensity S_0 / 2. Then the quarter car's stationary covariance solves
+    # A P + P A^T + b b^T S_0 / 2 = 0 in coordinates free of the road's drift (travel x_1,
+    # tyre deflection x_2, velocities), and the travel has the closed form
+    # sigma^2 = S_0 (m_s + m_u) / (4 c_s) (= pi S (m_s + m_u) / c_s with S the two-sided
+    # PSD per rad/s). A factor 2 (one/two-sided), 2 pi (Hz/rad/s) or v (the n -> f
+    # conversion) would show at once.
+    import scipy.linalg
+
+    model = models.quarter_car(wu2020)
+    spec = wu2020.corners["front_left"]
+    m_s, m_u, k, c, k_t = (
+        model.sprung_mass,
+        spec.unsprung_mass,
+        spec.spring_stiffness,
+        spec.damping,
+        spec.tire_stiffness,
+    )
+    speed, gd0 = 20.0, road.ISO8608_CLASSES["C"]
+    white = (2 * np.pi) ** 2 * gd0 * 0.1**2 * speed
+    a = np.array(
+        [
+            [0.0, 0.0, 1.0, -1.0],  # x_1' = v_s - v_u
+            [0.0, 0.0, 0.0, 1.0],  # x_2' = v_u - u'
+            [-k / m_s, 0.0, -c / m_s, c / m_s],
+            [k / m_u, -k_t / m_u, c / m_u, -c / m_u],
+        ]
+    )
+    b = np.array([[0.0], [-1.0], [0.0], [0.0]])
+    covariance = scipy.linalg.solve_continuous_lyapunov(a, -b @ b.T * white / 2)
+    heave_variance = (a[2] @ covariance @ a[2]).item()
+    # A band of 10 decades around the car's modes holds all but round-off of both
+    # integrals (measured 3e-14 and 5e-15 below; 1e-12).
+    rms = output_rms(
+        model, "C", speed, band=(1e-6, 1e4), channels=["heave_acc", "front_left_travel"]
+    )
+    assert rms["heave_acc"] ** 2 == pytest.approx(heave_variance, rel=1e-12)
+    assert rms["front_left_travel"] ** 2 == pytest.approx(covariance[0, 0], rel=1e-12)
+    closed_form = white * (m_s + m_u) / (4 * c)
+    assert rms["front_left_travel"] ** 2 == pytest.approx(closed_form, rel=1e-12)
