@@ -54,7 +54,8 @@ MIN_POINTS_PER_DECADE = 20
 #: Fewest grid steps across a resonance's half-power bandwidth (2 zeta in ln f) for which
 #: :func:`output_rms` is silent; below, it warns. Measured on lightly damped quarter cars
 #: (zeta 4e-4 to 0.04) against ``scipy.integrate.quad``: 3.7 steps 2e-4 relative, 4.9
-#: steps 3e-5; 1.2 to 2 steps 1-2 %; under 0.5 steps 17-90 % (a failed damper, zeta 6e-6,
+#: steps 3e-5 (3.1 steps: 1.3e-3, the yaw mode of the seeded random full14 of seed 3,
+#: zeta 0.0089); 1.2 to 2 steps 1-2 %; under 0.5 steps 17-90 % (a failed damper, zeta 6e-6,
 #: had given wheel acceleration RMS 1706, 893 and 5738 m/s^2 at 400, 1600 and 6400 points
 #: per decade). The wu2020 presets' least damped mode (full14 yaw, zeta 0.028) has 9.7.
 MIN_STEPS_PER_BANDWIDTH = 4.0
@@ -412,8 +413,9 @@ def _check_resonances(model: Any, f: NDArray[np.float64], points_per_decade: int
             f"output_rms: the mode at {worst.damped_frequency_hz:.4g} Hz ({worst.label}), zeta "
             f"= {worst.damping_ratio:.2g}{others}, is too lightly damped for "
             f"{points_per_decade} points per decade: its resonance spans "
-            f"{2 * worst.damping_ratio / step:.2g} grid steps and the RMS may be far off; give "
-            f"points_per_decade >= {needed} (or simulate in time)",
+            f"{2 * worst.damping_ratio / step:.2g} grid steps, and the RMS is off by about 1e-3 "
+            "at 3 steps, 1-2 % at 1-2, tens of per cent below 0.5; give points_per_decade >= "
+            f"{needed} (or simulate in time)",
             RidecastWarning,
             stacklevel=user_stacklevel(),
         )
