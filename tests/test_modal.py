@@ -135,8 +135,13 @@ def test_modes_json_shape(capsys):
             "dominant_dof",
             "label",
             "shape",
+            "energy_share",
         }
         assert set(mode["shape"]) == set(document["dofs"])
+        # the table's share, which the JSON had lacked: kinetic energy, summing to 1
+        assert set(mode["energy_share"]) == set(document["dofs"])
+        assert sum(mode["energy_share"].values()) == pytest.approx(1.0, abs=1e-12)
+        assert max(mode["energy_share"], key=mode["energy_share"].get) == mode["dominant_dof"]
     frequencies = [m["natural_frequency_hz"] for m in document["modes"]]
     assert frequencies == sorted(frequencies)
 

@@ -118,6 +118,7 @@ class Mode:
             "dominant_dof": self.dominant_dof,
             "label": self.label,
             "shape": dict(self.shape),
+            "energy_share": dict(self.energy_share),
         }
 
 
