@@ -600,6 +600,10 @@ def test_bad_inputs_raise_input_error(wu2020):
         simulate(models.build(wu2020, "full8"), WheelInputs(t, vertical, np.zeros((2, 4, 10))))
     with pytest.raises(InputError, match="unstable"):  # x' = x: e^t overflows at t ~ 710 s
         lsim_foh([[1.0]], [[1.0]], [[1.0]], [[0.0]], np.ones((1, 2000)), 1.0)
+    # The body alone (driven by forces, no tyres) had stopped with numpy's "Singular matrix"
+    # in the static start.
+    with pytest.raises(InputError, match=r"^model 'body' has no road inputs"):
+        simulate(models.body_model(wu2020), WheelInputs(t, np.zeros((4, 10)), np.zeros((4, 10))))
 
 
 def test_netcdf_without_xarray_is_a_clear_error(monkeypatch, tmp_path):

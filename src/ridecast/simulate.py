@@ -1109,6 +1109,11 @@ def simulate(
     """
     if isinstance(channels, str):  # each letter had been reported as an unknown channel
         raise InputError(f"channels = {channels!r}: a list of channel names, e.g. [{channels!r}]")
+    if not getattr(model, "road_inputs", True):  # the body model: numpy's singular matrix
+        raise InputError(
+            f"model {model.name!r} has no road inputs (the body alone, driven by forces): "
+            "build one on its tyres (quarter, half, full7, full8, full14)"
+        )
     if controller is not None:
         from ridecast.control import simulate_controlled
 
