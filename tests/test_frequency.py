@@ -225,7 +225,9 @@ def test_bad_arguments(wu2020):
             output_rms(model, "C", 20.0, points_per_decade=points)
     with pytest.raises(InputError, match=r"gd0 = True: must be a positive"):
         output_rms(model, True, 20.0)
-    with pytest.raises(InputError, match="road class"):  # not used by a quarter car
+    # not used by a quarter car, but checked; named as the lateral road's (it had read
+    # "road class 'Z'" as if the vertical road were wrong)
+    with pytest.raises(InputError, match=r"^lateral: road class 'Z'"):
         output_rms(model, "C", 20.0, lateral="Z")
     with pytest.raises(InputError, match=r"band = \(0.011, inf\): must be finite"):
         output_rms(model, "C", 20.0, band=(0.011, np.inf))
@@ -301,7 +303,7 @@ def test_road_levels_beyond_the_generators_limits_are_refused(wu2020):
     model = models.build(wu2020, "full8")
     with pytest.raises(InputError, match=r"gd0 = 256.0 m\^3: above 1, .*check the units"):
         output_rms(model, 256.0, 20.0)
-    with pytest.raises(InputError, match=r"gd0 = 5.0 m\^3: above 1"):
+    with pytest.raises(InputError, match=r"^lateral: gd0 = 5.0 m\^3: above 1"):
         output_rms(models.build(wu2020, "full14"), "C", 20.0, lateral=5.0)
     with pytest.raises(InputError, match=r"gd0 = 2.0 m\^3: above 1"):
         wheel_input_spectrum([1.0], 20.0, 2.0, 2.6, 1.6)

@@ -352,7 +352,10 @@ def output_psd(
     lateral_rows, weights = _road_rows(model)
     total = np.zeros((f.size, len(names)))
     parts = [(~lateral_rows, _gd0(road), _check_waviness(waviness))]
-    lateral_level = None if lateral is None else _gd0(lateral)  # checked on any model
+    try:  # checked on any model
+        lateral_level = None if lateral is None else _gd0(lateral)
+    except InputError as error:  # "road class 'Z'" had not said which road
+        raise InputError(f"lateral: {error}") from None
     if lateral_level is not None and lateral_rows.any():
         parts.append((lateral_rows, lateral_level, 2.0))
     for rows, level, w in parts:
