@@ -34,6 +34,8 @@ def test_parser_does_not_import_numpy():
         (["rig", "--road", "iso8608:C", "--duration", "0", "--out", "never"], "--duration 0.0:"),
         # skips the road
         (["rig", "--road", "iso8608:C", "--dt", "0.05", "--out", "never"], "1 m per step"),
+        # 2 % typed as a percentage: 200 % noise had been written as a rig record.
+        (["rig", "--road", "iso8608:C", "--noise", "2", "--out", "never"], "2 % is 0.02"),
         (["forecast", "no_such_directory"], "does not exist"),
         (["case-study", "--speed", "-1", "--no-files"], "speed = -1.0: must be"),
         (["case-study", "--seed", "-1", "--no-files"], "seed = -1: must be"),

@@ -213,6 +213,12 @@ def test_noise_is_relative_rms_and_seeded(vehicle):
         assert "noise-free" in clean.corners[corner].notes
     with pytest.raises(InputError, match="noise = -1"):
         rig.add_measurement_noise(clean, -1)
+    # More noise than signal is no rig record (the case study's limit): refused by both.
+    rig.add_measurement_noise(clean, rig.MAX_NOISE)
+    with pytest.raises(InputError, match=r"noise = 2: must be a finite number in \[0, 1\]"):
+        rig.add_measurement_noise(clean, 2)
+    with pytest.raises(InputError, match=r"noise = 1\.5"):
+        rig.virtual_rig_from_inputs(vehicle, inputs, noise=1.5)
 
 
 # ------------------------------------------------------------------------------- validation

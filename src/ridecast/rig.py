@@ -1110,8 +1110,7 @@ def virtual_rig(
         raise InputError(f"road: shape {road.shape} must be (4, {time.size}) (CORNERS order)")
     if not np.all(np.isfinite(road)):
         raise InputError("road: contains NaN or infinite values")
-    if not (_is_number(noise) and math.isfinite(noise) and noise >= 0):
-        raise InputError(f"noise = {noise!r}: must be a finite number >= 0 (relative RMS)")
+    _check_noise(noise)
     velocities = (
         road_velocity(time, road)
         if road_velocity_values is None
@@ -1206,6 +1205,24 @@ MEASURED_CHANNELS = ("sprung_acc", "unsprung_acc", "travel", "suspension_force")
 #: A virtual rig's note for records without measurement noise.
 NOISE_FREE = "noise-free"
 
+#: Largest relative measurement noise a rig takes (standard deviation / the channel's RMS)
+#: [-]: more noise than signal is no rig record, and 2 is 2 % typed as a percentage (200 %
+#: noise had been written without a word). The case study's limit too.
+MAX_NOISE = 1.0
+
+
+def _check_noise(noise: Any) -> None:
+    """Refuse a ``noise`` that is not a finite number in [0, :data:`MAX_NOISE`]."""
+    if _is_number(noise) and math.isfinite(noise) and 0 <= noise <= MAX_NOISE:
+        return
+    hint = ""
+    if _is_number(noise) and MAX_NOISE < noise <= 100:
+        hint = f"; a percentage? {noise:g} % is {noise / 100:g}"
+    raise InputError(
+        f"noise = {noise!r}: must be a finite number in [0, {MAX_NOISE:g}] (relative RMS: "
+        f"standard deviation / the channel's RMS{hint})"
+    )
+
 
 def add_measurement_noise(
     records: RigRecords, noise: float, seed: int | np.random.Generator | None = None
@@ -1216,8 +1233,7 @@ def add_measurement_noise(
     (None: :data:`ridecast.names.DEFAULT_SEED`); the road is kept exact. What
     :func:`virtual_rig` does with its ``noise``, for records simulated or measured once and
     read at several noise levels. [-]"""
-    if not (_is_number(noise) and math.isfinite(noise) and noise >= 0):
-        raise InputError(f"noise = {noise!r}: must be a finite number >= 0 (relative RMS)")
+    _check_noise(noise)
     from ridecast.road.generate import random_generator
 
     rng = random_generator(seed)

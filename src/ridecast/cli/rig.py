@@ -40,7 +40,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--noise",
         type=float,
         default=0.0,
-        help="measurement noise, relative RMS per channel (e.g. 0.02); default 0",
+        help="measurement noise, relative RMS per channel (e.g. 0.02 for 2 %%); default 0, "
+        "at most 1",
     )
     p.add_argument("--noise-seed", type=int, default=0, help="seed of the noise (default 0)")
     p.add_argument("--out", required=True, metavar="DIR", help="rig directory to write")
