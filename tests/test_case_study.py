@@ -115,7 +115,16 @@ def test_reproducible_and_cli_json(study, tmp_path, capsys):
     args = parser.parse_args(["case-study", "--json", "--duration", "2", "--no-files"])
     assert args.func(args) == 0
     captured = capsys.readouterr()
-    assert captured.err == ""  # no progress with --json
+    assert "[case-study]" not in captured.err  # no progress with --json
+    # The forecasts' warnings are said on stderr, as `ridecast forecast` says them: a 2 s
+    # record is too short to identify the tyres (3.33 s), which the assembly then takes from
+    # the vehicle file; the case study had kept that to its JSON.
+    warned = [line for line in captured.err.splitlines() if line]
+    assert warned and all(line.startswith("ridecast case-study: warning: ") for line in warned)
+    assert (
+        "passive rig: front_left: rig record: 2.005 s is too short to identify the tyre"
+        in captured.err
+    )
     data = json.loads(captured.out)
     from ridecast import __version__
 
@@ -123,6 +132,22 @@ def test_reproducible_and_cli_json(study, tmp_path, capsys):
     # Same seeds, same numbers (to the last digit).
     assert data["tables"] == json.loads(json.dumps(study.to_dict()["tables"]))
     assert data["forecast_errors"] == json.loads(json.dumps(study.to_dict()["forecast_errors"]))
+
+
+def test_forecast_warnings_are_said_once_per_rig(study):
+    warned = cs.forecast_warnings(study)
+    assert len(warned) == len(set(warned))  # the records' checks come with every method
+    for name in cs.CONFIGURATIONS:
+        for method, result in study.forecasts[name].items():
+            for text in result.details["warnings"]:
+                assert f"{name} rig: {text}" in warned, method
+    # The assembly's tyres: 2 s < 10 periods of the tyre fit's 3 Hz, one line per corner.
+    for corner in CORNERS:
+        assert any(
+            line.startswith(f"passive rig: {corner}: rig record: ")
+            and line.endswith("the assembly uses the vehicle file's tyre")
+            for line in warned
+        )
 
 
 def test_report_header_and_findings(study):

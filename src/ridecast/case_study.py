@@ -726,6 +726,22 @@ def _errata(
 # Text output
 
 
+def forecast_warnings(study: CaseStudy) -> list[str]:
+    """What the forecasts warned of (their ``details["warnings"]``: the records' checks and
+    the assembly's fits, e.g. a record too short to identify the tyres, which the assembly
+    then takes from the vehicle file), each once, prefixed with the rig ("passive rig:
+    ..."): what ``ridecast forecast`` says on stderr, which the case study had kept to its
+    JSON."""
+    out: list[str] = []
+    for name, results in study.forecasts.items():
+        for result in results.values():
+            for text in result.details.get("warnings", []):
+                line = f"{name} rig: {text}"
+                if line not in out:  # the records' checks come with every method
+                    out.append(line)
+    return out
+
+
 def format_tables(study: CaseStudy) -> str:
     """The tables, errata and forecast errors as plain text (what the CLI prints)."""
     t = study.tables

@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     import sys
 
     from ridecast import case_study as cs
-    from ridecast.cli.options import load_vehicle
+    from ridecast.cli.options import load_vehicle, print_warning
     from ridecast.errors import InputError
     from ridecast.files import directory_for_run
 
@@ -92,6 +92,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         with directory_for_run(args.out):  # a bad --out fails now, not after the run
             study = cs.run_case_study(config, progress=progress)
+    for warning in cs.forecast_warnings(study):
+        print_warning("case-study", warning)
     if not args.json:
         print(cs.format_tables(study))  # before the files: a failing write keeps the tables
         sys.stdout.flush()
