@@ -398,3 +398,20 @@ def test_compare_checks_every_law_before_running_any(capsys, monkeypatch):
     assert "needs RK4 steps" in problems[first + 1]
     second = problems.index("controller 'groundhook:c_ground=20000':")
     assert "the closed loop is unstable" in problems[second + 1]
+
+
+def test_compare_says_a_seat_record_too_short_for_its_a_w(capsys):
+    # simulate warned that a_w misses the bottom of Wk's band on a record under 2.5 s (one
+    # period of 0.4 Hz); compare tabulated the same a_w without a word.
+    from ridecast.cli import main
+
+    base = ["compare", "--road", "iso8608:C", "--seed", "1", "--dt", "0.002"]
+    assert main([*base, "--duration", "0.5", "--controllers", "passive"]) == 0
+    err = capsys.readouterr().err
+    assert "ridecast compare: warning: seat_acc: the record (0.502 s) is shorter than one" in err
+    assert "Wk's lower band limit 0.4 Hz (2.5 s)" in err
+    # A record of 2.5 s holds the period; a quarter car has no seat row to warn of.
+    assert main([*base, "--duration", "2.5", "--controllers", "passive"]) == 0
+    assert "shorter than one period" not in capsys.readouterr().err
+    assert main([*base, "--duration", "0.5", "--model", "quarter", "--controllers", "passive"]) == 0
+    assert "shorter than one period" not in capsys.readouterr().err

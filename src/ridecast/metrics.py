@@ -1003,6 +1003,21 @@ NOT_COMFORT_WEIGHTINGS = frozenset({"Wf", "We"})
 VIBRATION_FREE = 1e-9
 
 
+def short_record_warning(channel: str, duration: float, weighting: str = "Wk") -> str | None:
+    """Why the a_w of a ``duration`` [s] record of ``channel`` under ``weighting`` misses part
+    of its band -- the record is shorter than one period of the weighting's lower band limit
+    (2.5 s for Wk) -- or None when it is long enough. What :func:`ride_summary` and
+    ``ridecast compare`` warn of."""
+    lowest = _parameters(weighting).f1
+    if duration >= 1.0 / lowest:
+        return None
+    return (
+        f"{channel}: the record ({duration:g} s) is shorter than one period of {weighting}'s "
+        f"lower band limit {lowest:g} Hz ({1.0 / lowest:g} s): its a_w (and the comfort "
+        "reaction read from it) miss the lowest part of the band"
+    )
+
+
 def ride_summary(
     channels: Mapping[str, ArrayLike],
     fs: float,
@@ -1089,16 +1104,10 @@ def ride_summary(
         reactions = None
         if seat_weighting not in NOT_COMFORT_WEIGHTINGS:
             reactions = np.vectorize(comfort_reaction, otypes=[object])(a_w).tolist()
-        lowest = _parameters(seat_weighting).f1
         duration = weighted.shape[-1] / fs
-        if duration < 1.0 / lowest:
-            warnings.warn(
-                f"{seat_channel}: the record ({duration:g} s) is shorter than one period of "
-                f"{seat_weighting}'s lower band limit {lowest:g} Hz ({1.0 / lowest:g} s): its "
-                "a_w (and the comfort reaction read from it) miss the lowest part of the band",
-                RidecastWarning,
-                stacklevel=2,
-            )
+        short = short_record_warning(seat_channel, duration, seat_weighting)
+        if short is not None:
+            warnings.warn(short, RidecastWarning, stacklevel=2)
         dose = _vdv(weighted, fs)
         mtvv_value = (
             np.max(running_rms(weighted, fs, 1.0), axis=-1)

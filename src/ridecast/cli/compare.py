@@ -208,7 +208,7 @@ def run(args: argparse.Namespace) -> int:
     from ridecast.control import COMPARISON_ROWS, compare_controllers
     from ridecast.control.simulation import check_controller
     from ridecast.errors import InputError
-    from ridecast.metrics import LIFT_OFF_WARNING, lift_off_warning
+    from ridecast.metrics import LIFT_OFF_WARNING, lift_off_warning, short_record_warning
 
     problems = _check(args)
     if problems:
@@ -236,6 +236,11 @@ def run(args: argparse.Namespace) -> int:
         finally:
             if progress is not None:
                 progress.close()
+    if any(figures["seat_weighted_rms"] is not None for figures in results.values()):
+        # The seat a_w row, as simulate warns of it (a 1 s run had compared them silently).
+        short = short_record_warning("seat_acc", inputs.time.size * inputs.dt, "Wk")
+        if short is not None:
+            print_warning("compare", short)
     lifting = {spec: figures["lift_off_fraction"] for spec, figures in results.items()}
     lifting = {spec: share for spec, share in lifting.items() if share and share > LIFT_OFF_WARNING}
     if lifting:
