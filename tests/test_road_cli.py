@@ -125,6 +125,19 @@ def test_bad_road_file_exits_2(main, tmp_path, capsys):
     assert "line 4" in err and "Traceback" not in err
 
 
+def test_out_over_the_input_file_is_refused(main, tmp_path, capsys, monkeypatch):
+    # --input road.csv --out road.csv had rewritten the file in ridecast's form: its own
+    # comment lines replaced by "# read from road.csv".
+    monkeypatch.chdir(tmp_path)
+    text = "# measured 2026-12-01, laser profilometer\ndistance,left,right\n"
+    text += "".join(f"{0.05 * i:.2f},{1e-3 * np.sin(i):.6f},0\n" for i in range(200))
+    (tmp_path / "road.csv").write_text(text)
+    assert main(["road", "--input", "road.csv", "--out", "./road.csv"]) == 2
+    assert "--out './road.csv': is the --input file" in capsys.readouterr().err
+    assert (tmp_path / "road.csv").read_text() == text
+    assert main(["road", "--input", "road.csv", "--out", "copy.csv"]) == 0  # another name
+
+
 def test_fit_band_reported_as_covered(main, capsys):
     # dx = 1 m: the PSD stops at the Nyquist frequency 0.5 cycles/m, inside the default fit
     # band 0.05-2 cycles/m; the summary reports the band the fit actually used.

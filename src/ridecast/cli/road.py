@@ -111,6 +111,12 @@ def run(args: argparse.Namespace) -> int:
     problems = [] if args.plot is None else output_file_problems(args.plot, "--plot")
     if args.out is not None:
         problems += output_file_problems(args.out, "--out", (".csv",))
+        if args.input and os.path.realpath(args.out) == os.path.realpath(args.input):
+            # It had been rewritten in ridecast's form, its own comment lines lost.
+            problems.append(
+                f"--out {args.out!r}: is the --input file; writing it would replace the file "
+                "(its comment lines too) with ridecast's copy: give another name"
+            )
     if problems:  # before the road is made, not after
         raise InputError(problems)
     if args.input:
