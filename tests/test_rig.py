@@ -543,6 +543,18 @@ def test_cli_writes_a_readable_directory(tmp_path, capsys):
     with pytest.raises(InputError, match="not a virtual rig's"):
         args.func(args)
     assert (out / "front_left.csv").read_bytes() == before
+    # A measured rig being put together, its rig.toml not yet written: its corner files had
+    # been replaced without a word. Without a rig.toml the virtual rig writes over its own
+    # corner files only.
+    meta.unlink()
+    assert args.func(args) == 0  # the corner files are the virtual rig's
+    meta.unlink()
+    measured = "time,road,sprung_acc,unsprung_acc,travel\n0,0,0,0,0\n0.005,0,0,0,0\n"
+    (out / "rear_left.csv").write_text(measured)
+    with pytest.raises(InputError, match=r"holds rear_left\.csv, not written by ridecast's"):
+        args.func(args)
+    assert (out / "rear_left.csv").read_text() == measured
+    assert not meta.exists()
     shutil.rmtree(out)
 
 

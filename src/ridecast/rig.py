@@ -223,11 +223,33 @@ class RigRecords:
 # Writing
 
 
+#: How :func:`write_rig` starts each corner file (:func:`check_overwritable` knows its own).
+RECORD_COMMENT = "# ridecast rig record"
+
+
 def check_overwritable(directory: str | Path) -> None:
     """Refuse (:class:`InputError`) a ``directory`` holding a rig.toml not marked
-    ``virtual = true``: its records may be measured ones, which nothing could restore."""
+    ``virtual = true``, or without a rig.toml a corner file (``front_left.csv`` ...) that
+    :func:`write_rig` did not write (its first line is :data:`RECORD_COMMENT`'s): its
+    records may be measured ones, which nothing could restore."""
     meta = Path(directory) / "rig.toml"
     if not meta.is_file():
+        for corner in CORNERS:
+            path = Path(directory) / f"{corner}.csv"
+            if not path.is_file():
+                continue
+            try:
+                with open(path, encoding="utf-8-sig", errors="replace") as handle:
+                    first = handle.readline()
+            except OSError:
+                first = ""
+            if not first.startswith(RECORD_COMMENT):
+                # A measured rig being put together, its rig.toml not yet written: its
+                # corner files had been replaced without a word.
+                raise InputError(
+                    f"--out {directory}: holds {path.name}, not written by ridecast's virtual "
+                    "rig (a measured record?); it would be overwritten: give another --out"
+                )
         return
     try:
         virtual = tomllib.loads(meta.read_text(encoding="utf-8-sig")).get("virtual") is True
@@ -297,7 +319,7 @@ def write_rig(records: RigRecords, directory: str | Path) -> Path:
         table = np.column_stack(list(columns.values()))
         units = ", ".join(f"{name} [{SI_UNITS[name]}]" for name in columns)
         with open(directory / f"{corner}.csv", "w", encoding="utf-8", newline="") as handle:
-            handle.write(f"# ridecast rig record, corner {corner}: {units}\n")
+            handle.write(f"{RECORD_COMMENT}, corner {corner}: {units}\n")
             handle.write(",".join(columns) + "\n")
             np.savetxt(handle, table, fmt="%.10g", delimiter=",")
     return directory
