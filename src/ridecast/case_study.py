@@ -259,10 +259,12 @@ def check_config(config: CaseStudyConfig) -> list[str]:
             f"{MAX_SAMPLES * CaseStudyConfig.dt:g} s at the default dt); shorten --duration "
             "or lengthen --dt"
         )
-    if not (finite(config.noise) and 0 <= config.noise <= 1):
+    from ridecast.rig import MAX_NOISE
+
+    if not (finite(config.noise) and 0 <= config.noise <= MAX_NOISE):
         problems.append(
-            f"noise = {config.noise!r}: must be a finite number in [0, 1] (relative RMS of "
-            "each rig channel)"
+            f"noise = {config.noise!r}: must be a finite number in [0, {MAX_NOISE:g}] (relative "
+            "RMS of each rig channel)"
         )
     for name in ("seed", "noise_seed"):
         value = getattr(config, name)
