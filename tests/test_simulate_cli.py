@@ -176,6 +176,20 @@ def test_table_csv_and_netcdf_outputs(tmp_path, capsys):
     rms = np.sqrt(np.mean(stored["heave_acc"] ** 2, axis=1))
     assert np.allclose(rms, document["metrics"]["heave_acc"]["rms"], rtol=1e-12)
     assert len(set(np.round(rms, 12))) == 3
+    # The files say how to run them again (they had said only vehicle, model and speed): the
+    # same run from the stored attributes gives the same numbers.
+    run_block = {k: stored.attrs[k] for k in ("road", "seed", "duration", "dt", "realizations")}
+    assert run_block == {
+        "road": "iso8608:C", "seed": 1, "duration": 1.0, "dt": 0.001, "realizations": 3,
+    }  # fmt: skip
+    assert Response.from_csv(csv).attrs["road"] == "iso8608:B"
+    again = tmp_path / "again.nc"
+    argv = ["--model", stored.attrs["model"], "--road", stored.attrs["road"]]
+    argv += ["--seed", str(stored.attrs["seed"]), "--duration", str(stored.attrs["duration"])]
+    argv += ["--dt", str(stored.attrs["dt"]), "--realizations", str(stored.attrs["realizations"])]
+    assert run([*argv, "--out", str(again), "--json"]) == 0
+    capsys.readouterr()
+    assert np.array_equal(Response.from_netcdf(again).values, stored.values)
 
 
 def test_csv_of_several_realisations_says_it_holds_the_first(tmp_path, capsys):

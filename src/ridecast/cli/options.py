@@ -254,10 +254,10 @@ def run_description(
 ) -> dict[str, Any]:
     """The ``run`` block of a command's JSON: :func:`ridecast.simulate.run_attributes`
     (version, vehicle, model, speed, a quarter car's corner and sprung mass) and the road,
-    seed, duration [s], dt [s], realisations."""
+    seed, duration [s], dt [s], realisations (and the lateral road, when given)."""
     from ridecast.simulate import run_attributes
 
-    return {
+    run = {
         **run_attributes(model, args.speed),
         "road": args.road if args.road is not None else args.road_file,
         "seed": used_seed(args),
@@ -265,6 +265,9 @@ def run_description(
         "dt": dt,
         "realizations": realizations,
     }
+    if getattr(args, "lateral_road", None) is not None:
+        run["lateral_road"] = args.lateral_road
+    return run
 
 
 def model_text(run: dict[str, Any]) -> str:

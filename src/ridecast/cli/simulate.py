@@ -316,6 +316,11 @@ def run(args: argparse.Namespace, controller: Any = None) -> int:
         if progress is not None:
             progress.close()
     if args.out is not None:
+        # The file says how to run it again: road, seed, duration, dt (it had said only the
+        # vehicle, model and speed).
+        response.attrs.update(
+            run_description(args, model, response.time, response.dt, response.realizations)
+        )
         if args.out.lower().endswith(".nc"):
             response.to_netcdf(args.out)
         else:
