@@ -165,6 +165,10 @@ def test_out_is_written_before_the_summary_and_warnings_are_said(main, tmp_path,
     summary = json.loads(captured.out)
     assert summary["estimated_gd0"] is None and summary["fit_band"] is None
     assert "no roughness there" in captured.err and flat.exists()
+    # --gd0 overrides the class: the header had said "class C" beside a G_d(n0) of class B
+    assert summary["class"] is None and summary["gd0_used"] == 1e-30
+    assert main(["road", "--class", "C", "--gd0", "1e-4", "--length", "100"]) == 0
+    assert "road: custom roughness, G_d(n0) = 0.0001 m^3" in capsys.readouterr().out
     assert main(["road", "--class", "C", "--length", "3", "--dx", "0.01"]) == 0
     captured = capsys.readouterr()
     assert "(class E; 2 s.d.: A-H)" in captured.out

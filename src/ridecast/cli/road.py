@@ -172,8 +172,8 @@ def run(args: argparse.Namespace) -> int:
         # The band the road holds: the harmonic band is clipped at the Nyquist frequency
         # (the generator warns).
         band = generated_band(tuple(args.band), args.dx, args.method)
-        header = {
-            "class": road_class,
+        header = {  # --gd0 overrides the class: the road is then of no class given
+            "class": road_class if args.gd0 is None else None,
             "gd0_used": gd0,
             "waviness_used": args.waviness,
             "band": list(band),
