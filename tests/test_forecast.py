@@ -475,7 +475,9 @@ def test_bad_method_and_cli(tmp_path, paper_car_case, capsys):
     out = tmp_path / "forecast.csv"
     args = parser.parse_args(["forecast", str(directory), "--method", "naive", "--out", str(out)])
     assert args.func(args) == 0
-    header = out.read_text().splitlines()[1].split(",")
+    comment, header = out.read_text().splitlines()[:2]
+    assert comment.endswith("; SI units, angles in rad")  # roll_acc, pitch_acc: rad/s^2
+    header = header.split(",")
     assert header[:5] == ["time", "heave_acc", "roll_acc", "pitch_acc", "seat_acc"]
     assert "front_left_body_acc" in header
     args = parser.parse_args(["forecast", str(tmp_path / "missing")])

@@ -157,12 +157,15 @@ class Forecast:
     details: dict[str, Any] = field(default_factory=dict)
 
     def to_csv(self, path: str | Path) -> None:
-        """Write ``time`` and the channels as CSV (SI units, 10 significant digits)."""
+        """Write ``time`` and the channels as CSV (SI units, angles in rad, 10 significant
+        digits)."""
         names = ["time", *self.channels]
         table = np.column_stack([self.time, *self.channels.values()])
         try:
             with open(path, "w", encoding="utf-8", newline="") as handle:
-                handle.write(f"# ridecast forecast, method {self.method}; SI units\n")
+                handle.write(
+                    f"# ridecast forecast, method {self.method}; SI units, angles in rad\n"
+                )
                 handle.write(",".join(names) + "\n")
                 np.savetxt(handle, table, fmt="%.10g", delimiter=",")
         except OSError as error:
