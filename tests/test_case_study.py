@@ -175,7 +175,7 @@ def test_report_header_and_findings(study):
     for method in cs.FORECAST_METHODS:
         assert f"<li><b>{method}</b>" in report
     assert "exact by construction" in report and "heave_acc [%]" in report
-    assert "±30 % in one standard deviation between road seeds" in report
+    assert "1 averaged: one road's value scatters about ±100 %" in report  # a 2 s record
     # Errata 3, 4, 6 and 7 had been in the README only; the report states each one.
     for number in (2, 3, 4, 6, 7):
         assert any(f"README erratum {number})" in item for item in study.errata), number
@@ -591,3 +591,39 @@ def test_table4_names_the_corners_of_its_quarter_cars(study, tmp_path):
     cs.write_outputs(study, tmp_path / "out")
     report = (tmp_path / "out" / "report.html").read_text()
     assert "front quarter (front_left)" in report and "rear quarter (rear_left)" in report
+
+
+def test_psd_scatter_is_said_for_the_record_as_run(study):
+    """The report had called Table 3 "about ±30 % in one standard deviation" and Table 4
+    "4 s segments" for any record: a 2 s record has one 2 s segment (±100 %), not the nine
+    averaged segments of the default 10 s record. The stated scatter is checked against a
+    Monte Carlo of white noise, independent of the formula: 4000 records give the relative
+    standard deviation of one bin to about 1.2 % (its own sampling error, 1/sqrt(2 x 4000)
+    of it), so 5 % is a loose bound."""
+    from types import SimpleNamespace
+
+    from scipy import signal
+
+    rng = np.random.default_rng(7)
+    for samples, seconds in ((2001, cs.TABLE3_SEGMENT), (2001, cs.TABLE4_SEGMENT), (401, 2.0)):
+        said = cs.psd_averaging(samples, 200.0, seconds)
+        nperseg = min(round(seconds * 200.0), samples)
+        _, p = signal.welch(rng.standard_normal((4000, samples)), fs=200.0, nperseg=nperseg)
+        one_bin = p[:, 10]  # white noise: any bin but DC and Nyquist
+        assert said["relative_std"] == pytest.approx(np.std(one_bin) / np.mean(one_bin), rel=0.05)
+    # The default record: 9 segments of 2 s (Table 3) and 4 of 4 s (Table 4).
+    default = SimpleNamespace(
+        inputs=SimpleNamespace(time=np.arange(2001) * 0.005),
+        config=cs.CaseStudyConfig(),
+        tables={"table3": {}},
+    )
+    note = cs.psd_note(default)
+    assert "of one 10 s record" in note
+    assert "Table 3 2 s segments (0.5 Hz bins), 9 averaged" in note
+    assert "Table 4 4 s segments (0.25 Hz bins), 4 averaged" in note
+    # The 2 s fixture: one segment each, and nothing said of ±30 % or of 4 s segments.
+    note = cs.psd_note(study)
+    assert note.count("1 averaged: one road's value scatters about ±100 %") == 2
+    assert "±30" not in note and "4 s segments" not in note
+    text = cs.format_tables(study)
+    assert note in text  # the console says it too (it had said nothing of the averaging)

@@ -87,6 +87,58 @@ def table3_segment(fs: float, samples: int) -> int:
 #: the front quarter car's value by 20 % between 5 ms and 1 ms steps).
 TABLE4_SEGMENT = 4.0
 
+
+def psd_averaging(samples: int, fs: float, segment_seconds: float) -> dict[str, float]:
+    """How a case-study PSD of ``samples`` at ``fs`` [Hz] is averaged (:func:`ridecast.metrics.psd`:
+    Hann segments of ``segment_seconds`` [s], at most the record, 50 % overlap).
+
+    Returns ``segment_s`` [s], ``bin_hz`` [Hz], ``segments`` (the number averaged) and
+    ``relative_std``: the relative standard deviation of one record's estimate for a Gaussian
+    signal, sqrt((1 + 2 (K - 1) / K c^2) / K) for K segments whose windows overlap with
+    correlation c = sum w(n) w(n + D) / sum w(n)^2 (Welch 1967, doi:10.1109/TAU.1967.1161901;
+    1/6 for Hann at 50 %): 0.341 for the 9 segments of the default 10 s record (2 s
+    segments; 4000 white-noise records: 0.341; seeds 0-40 of the default road: 0.32), 1 for
+    a single segment, which the report had still called +-30 %.
+    """
+    from scipy import signal
+
+    nperseg = min(round(segment_seconds * fs), samples)  # as Tables 3 and 4 take it
+    step = nperseg - nperseg // 2  # scipy's default overlap, nperseg // 2
+    segments = (samples - nperseg) // step + 1
+    window = signal.get_window("hann", nperseg)
+    c = float(np.sum(window[:-step] * window[step:]) / np.sum(window**2))
+    return {
+        "segment_s": nperseg / fs,
+        "bin_hz": fs / nperseg,
+        "segments": segments,
+        "relative_std": float(np.sqrt((1 + 2 * (segments - 1) / segments * c**2) / segments)),
+    }
+
+
+def psd_note(study: CaseStudy) -> str:
+    """What Tables 3 and 4 are estimates of, said for the run as it was (segments, bins,
+    averaging and the scatter that follows), one paragraph for the console and the report."""
+    samples, fs = study.inputs.time.size, 1.0 / study.config.dt
+    three = psd_averaging(samples, fs, TABLE3_SEGMENT)
+    four = psd_averaging(samples, fs, TABLE4_SEGMENT)
+
+    def said(a: dict[str, float]) -> str:
+        return (
+            f"{a['segment_s']:.3g} s segments ({a['bin_hz']:.3g} Hz bins), "
+            f"{a['segments']} averaged: one road's value scatters about "
+            f"±{100 * a['relative_std']:.0f} % (one standard deviation)"
+        )
+
+    table3 = f"Table 3 {said(three)}; " if "table3" in study.tables else ""
+    return (
+        f"Welch PSDs (Hann, 50 % overlap) of one {study.config.duration:g} s record on one "
+        f"road: {table3}Table 4 {said(four)}, read by linear interpolation at each mode "
+        "(scatter after Welch 1967; seeds 0-40 give 0.11-0.56 at 1 Hz in Table 3, mean 0.28, "
+        "on the default settings). Read their order of magnitude and their shape, not their "
+        "digits."
+    )
+
+
 #: The paper's Table 3: driver PSD at 1..10 Hz ((m/s^2)^2/Hz, presumably).
 PAPER_TABLE_3 = [0.25, 0.05, 1e-4, 1e-4, 1e-4, 2e-4, 1e-4, 1e-4, 5e-5, 1e-4]
 #: The corners whose quarter cars are Table 4's front and rear columns (the paper's
@@ -791,7 +843,7 @@ def format_tables(study: CaseStudy) -> str:
                 f"{r['paper_std_difference_percent']:>7.1f}%"
             )
     if "table3" in t:
-        lines += ["", "Table 3 - driver (seat) acceleration PSD [(m/s^2)^2/Hz]"]
+        lines += ["", "Table 3 - driver (seat) acceleration PSD [(m/s^2)^2/Hz] (Welch: see below)"]
         lines.append("  " + f"{'':<9}" + "".join(f"{f:>9.0f}Hz" for f in range(1, 11)))
         for key in (*CONFIGURATIONS, "paper"):
             values = t["table3"][key]
@@ -827,6 +879,7 @@ def format_tables(study: CaseStudy) -> str:
         f"{p4['vertical']['front_quarter']}, rear quarter @ 1.1 Hz "
         f"{p4['vertical']['rear_quarter']}"
     )
+    lines.append(f"  {psd_note(study)}")
     lines += ["", "14-DOF car with the lateral input: RMS [m/s^2, rad/s^2]"]
     planar = planar_model(study.vehicle)
     for configuration in CONFIGURATIONS:

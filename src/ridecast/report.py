@@ -249,10 +249,10 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
         ERROR_CHANNELS,
         PAPER_TABLE_3,
         REF2_NOTE,
-        TABLE3_SEGMENT,
         TABLE4_QUARTER_CORNERS,
         paper_tables_disagreement,
         planar_model,
+        psd_note,
     )
 
     t = study.tables
@@ -361,17 +361,13 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
         ]
         rows.append(["paper", *PAPER_TABLE_3])
         parts.append(_table_html(["", *(f"{f} Hz" for f in range(1, 11))], rows))
-        parts.append(
-            f"<p>The Welch PSD (Hann, {TABLE3_SEGMENT:g} s segments, 50 % overlap) of one "
-            f"{study.config.duration:g} s record on one road: about ±30 % in one standard "
-            "deviation between road seeds (seeds 0-40 give 0.11-0.56 at 1 Hz, mean 0.28, on "
-            "the default settings). Read its order of magnitude and its shape, not its digits; "
-            "Table 4 is read from the same kind of estimate (4 s segments).</p>"
-        )
+        parts.append(f"<p>{html.escape(psd_note(study), quote=False)}</p>")
     f4 = t["table4"]["frequency_hz"]
     parts.append(
         "<h2>Table 4 - undamped natural frequencies and PSD there</h2><p>PSD in (m/s²)²/Hz; pitch "
-        "and roll in (rad/s²)²/Hz.</p>"
+        "and roll in (rad/s²)²/Hz."
+        + ("" if "table3" in t else f" {html.escape(psd_note(study), quote=False)}")
+        + "</p>"
     )
     parts.append(
         _table_html(
