@@ -627,3 +627,28 @@ def test_psd_scatter_is_said_for_the_record_as_run(study):
     assert "±30" not in note and "4 s segments" not in note
     text = cs.format_tables(study)
     assert note in text  # the console says it too (it had said nothing of the averaging)
+
+
+def test_the_statistics_and_the_forecast_error_are_defined_where_they_are_shown(study):
+    """ "Relative RMS" alone also reads as (rms(f) - rms(r)) / rms(r), far smaller than the
+    error tabulated; "max" as the largest signed value. Both outputs say what they are, and
+    the values are that (recomputed here from the study's own arrays, to 1e-12: the same
+    arithmetic in another order)."""
+    from ridecast.report import html_report
+
+    forecast = study.forecasts["passive"]["paper"].channels["heave_acc"]
+    direct = study.full["passive"]["heave_acc"]
+    error = np.sqrt(np.mean((forecast - direct) ** 2)) / np.sqrt(np.mean(direct**2))
+    tabulated = study.errors["passive"]["paper"]["heave_acc"]["relative_rms_error"]
+    assert tabulated == pytest.approx(error, rel=1e-12)
+    rms_difference = abs(np.sqrt(np.mean(forecast**2)) / np.sqrt(np.mean(direct**2)) - 1)
+    assert rms_difference < 0.5 * tabulated  # the other reading is another number
+    quarter = study.quarter_cars["passive"].corners["front_right"].sprung_acc
+    row = study.tables["table2"]["passive"][0]
+    assert row["corner"] == "front_right"
+    assert row["max_after"] == pytest.approx(np.max(np.abs(quarter)), rel=1e-12)
+    assert row["std_after"] == pytest.approx(np.std(quarter), rel=1e-12)
+    text, report = cs.format_tables(study), html_report(study, {})
+    for output in (text, report):
+        assert "rms(forecast - direct) / rms(direct)" in output
+        assert output.count("max = largest |a|, std = standard deviation") == 2  # Tables 1, 2

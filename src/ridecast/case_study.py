@@ -154,6 +154,14 @@ PAPER_TABLE_4 = {
     "roll": {"full": 0.17},
 }
 
+#: What Tables 1 and 2's "max" and "std" are (the paper's "maximum" and "standard
+#: deviation of sprung mass acceleration"), said beside them.
+STATISTICS = "max = largest |a|, std = standard deviation"
+#: The forecast error the tables give (:func:`ridecast.forecast.channel_errors`), said beside
+#: them: "relative RMS" alone also reads as the difference of the two RMS values, which is
+#: much smaller (passive heave, paper method: 1.4 % against 9.0 %).
+FORECAST_ERROR = "relative RMS error rms(forecast - direct) / rms(direct)"
+
 CONFIGURATIONS = ("passive", "active")
 #: Channels whose forecast errors are tabulated.
 ERROR_CHANNELS = (
@@ -811,7 +819,8 @@ def format_tables(study: CaseStudy) -> str:
             else ""
         ),
         "",
-        "Table 1 - quarter suspensions No. 1 and 2 (after decoupling), sprung acceleration [m/s^2]",
+        "Table 1 - quarter suspensions No. 1 and 2 (after decoupling), sprung acceleration "
+        f"[m/s^2]; {STATISTICS}",
         f"  {'No.':<4}{'corner':<12}{'max pas':>9}{'max act':>9}{'paper':>8}{'Ref.2':>7}"
         f"{'std pas':>9}{'std act':>9}{'paper':>8}{'Ref.2':>7}",
     ]
@@ -826,7 +835,7 @@ def format_tables(study: CaseStudy) -> str:
         f"  ({REF2_NOTE})",
         "",
         "Table 2 - sprung acceleration after (independent quarter car) and before (corner of "
-        "the full car) decoupling [m/s^2]; difference = (after - before) / after",
+        f"the full car) decoupling [m/s^2]; {STATISTICS}; difference = (after - before) / after",
     ]
     for configuration in CONFIGURATIONS:
         lines.append(f"  {configuration}:")
@@ -891,8 +900,9 @@ def format_tables(study: CaseStudy) -> str:
         )
     lines += [
         "",
-        "Forecast errors against the direct full-vehicle simulation (relative RMS, %); active: "
-        "the assembly replays the rig's actuator force open loop (control law not given)",
+        f"Forecast errors against the direct full-vehicle simulation ({FORECAST_ERROR}, %); "
+        "active: the assembly replays the rig's actuator force open loop (control law not "
+        "given)",
     ]
     for configuration in CONFIGURATIONS:
         lines.append(f"  {configuration}:")

@@ -247,8 +247,10 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
     from ridecast.case_study import (
         CONFIGURATIONS,
         ERROR_CHANNELS,
+        FORECAST_ERROR,
         PAPER_TABLE_3,
         REF2_NOTE,
+        STATISTICS,
         TABLE4_QUARTER_CORNERS,
         paper_tables_disagreement,
         planar_model,
@@ -305,13 +307,13 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
         f"the same quantity for suspensions No. 1 and 2, yet differ ({clash}): an "
         "inconsistency of the paper. Here both tables read one quantity. The paper does not "
         "say whether its Table 2 is of the passive or the controlled car; its values are shown "
-        "beside both. Ours are the noise-free virtual rig's. "
+        f"beside both. Ours are the noise-free virtual rig's; {STATISTICS}. "
         f"{html.escape(REF2_NOTE, quote=False)}.</p>"
     )
     parts.append(
         "<h2>Table 2 - sprung acceleration after / before decoupling [m/s²]</h2><p>After: "
         "independent quarter car (virtual rig); before: the full car's body above the wheel. "
-        "Difference = (after - before) / after, as in the paper.</p>"
+        f"{STATISTICS}. Difference = (after - before) / after, as in the paper.</p>"
     )
     for configuration in CONFIGURATIONS:
         parts.append(f"<h3>{configuration}</h3>")
@@ -472,7 +474,7 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
         )
     )
     parts.append(
-        "<h2>Forecast errors</h2><p>Relative RMS error of each forecast from the rig records "
+        f"<h2>Forecast errors</h2><p>The {FORECAST_ERROR} of each forecast from the rig records "
         "against the direct full-vehicle "
         f"({planar_model(study.vehicle)}) simulation on the same wheel inputs, %. The "
         "methods:</p><ul>"
