@@ -652,3 +652,20 @@ def test_the_statistics_and_the_forecast_error_are_defined_where_they_are_shown(
     for output in (text, report):
         assert "rms(forecast - direct) / rms(direct)" in output
         assert output.count("max = largest |a|, std = standard deviation") == 2  # Tables 1, 2
+
+
+def test_the_paper_s_units_and_a_missing_table_3_are_said(study):
+    # The paper's values sat under our unit headings ("[(m/s^2)^2/Hz]") as if the paper had
+    # given them (it gives none, and its Fig. 6 plots angles); a car without a seat lost
+    # Table 3 without a word.
+    from ridecast.report import html_report
+
+    seatless = dataclasses.replace(
+        study,
+        tables={k: v for k, v in study.tables.items() if k != "table3"},
+        vehicle=load_vehicle("mpe2023"),
+    )
+    for output in (cs.format_tables, lambda s: html_report(s, {})):
+        assert "The paper's Tables 1-4 state no units" in output(study)
+        assert "Table 3 - not computed" not in output(study)
+        assert "Table 3 - not computed: mpe2023 has no seat" in output(seatless)

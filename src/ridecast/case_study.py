@@ -162,6 +162,24 @@ STATISTICS = "max = largest |a|, std = standard deviation"
 #: much smaller (passive heave, paper method: 1.4 % against 9.0 %).
 FORECAST_ERROR = "relative RMS error rms(forecast - direct) / rms(direct)"
 
+#: The paper's tables carry no units, and its Tables 3 and 4 do not say of which quantity
+#: they are: said beside them, since ours are printed in units under the same headings.
+PAPER_UNITS_NOTE = (
+    "The paper's Tables 1-4 state no units, and its Tables 3 and 4 do not say of which quantity "
+    "they are (its Figs. 5 and 6 plot vertical vibration and pitch and roll angles, so its "
+    "pitch and roll PSDs may be of angles): the paper's values are printed as published, "
+    "ours in the units of each heading."
+)
+
+
+def no_table_3(vehicle: Any) -> str:
+    """What the outputs say in Table 3's place for a car without a seat (it had vanished)."""
+    return (
+        f"Table 3 - not computed: {vehicle.name} has no seat, and the paper's Table 3 is the "
+        "driver's PSD"
+    )
+
+
 CONFIGURATIONS = ("passive", "active")
 #: Channels whose forecast errors are tabulated.
 ERROR_CHANNELS = (
@@ -859,6 +877,8 @@ def format_tables(study: CaseStudy) -> str:
             lines.append(
                 "  " + f"{key:<9}" + "".join(f"{values[float(f)]:>11.3g}" for f in range(1, 11))
             )
+    else:
+        lines += ["", no_table_3(study.vehicle)]
     f4 = t["table4"]["frequency_hz"]
     lines += [
         "",
@@ -888,7 +908,7 @@ def format_tables(study: CaseStudy) -> str:
         f"{p4['vertical']['front_quarter']}, rear quarter @ 1.1 Hz "
         f"{p4['vertical']['rear_quarter']}"
     )
-    lines.append(f"  {psd_note(study)}")
+    lines += [f"  {psd_note(study)}", f"  {PAPER_UNITS_NOTE}"]
     lines += ["", "14-DOF car with the lateral input: RMS [m/s^2, rad/s^2]"]
     planar = planar_model(study.vehicle)
     for configuration in CONFIGURATIONS:

@@ -249,9 +249,11 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
         ERROR_CHANNELS,
         FORECAST_ERROR,
         PAPER_TABLE_3,
+        PAPER_UNITS_NOTE,
         REF2_NOTE,
         STATISTICS,
         TABLE4_QUARTER_CORNERS,
+        no_table_3,
         paper_tables_disagreement,
         planar_model,
         psd_note,
@@ -364,12 +366,14 @@ def html_report(study: Any, figures: dict[str, str]) -> str:
         rows.append(["paper", *PAPER_TABLE_3])
         parts.append(_table_html(["", *(f"{f} Hz" for f in range(1, 11))], rows))
         parts.append(f"<p>{html.escape(psd_note(study), quote=False)}</p>")
+    else:
+        parts.append(f"<h2>{html.escape(no_table_3(study.vehicle))}</h2>")
     f4 = t["table4"]["frequency_hz"]
     parts.append(
         "<h2>Table 4 - undamped natural frequencies and PSD there</h2><p>PSD in (m/s²)²/Hz; pitch "
         "and roll in (rad/s²)²/Hz."
         + ("" if "table3" in t else f" {html.escape(psd_note(study), quote=False)}")
-        + "</p>"
+        + f" {html.escape(PAPER_UNITS_NOTE, quote=False)}</p>"
     )
     parts.append(
         _table_html(
