@@ -338,6 +338,21 @@ def test_claims_about_the_paper_are_computed_for_the_car():
     assert "orderings do not (README erratum 9, for the wu2020 car)" in texts["wu2020"]
     assert "README erratum 9 compares the wu2020 car's" in texts["mpe2023"]
     assert "for the wu2020 car" not in texts["mpe2023"]
+    # A copy of the preset file with other springs keeps the name "wu2020" (``ridecast
+    # vehicles wu2020 > my.toml``, edited): it had been given the preset's README findings.
+    # A renamed exact copy is the preset's car and keeps them.
+    preset = load_vehicle("wu2020")
+    stiffer = {
+        name: dataclasses.replace(corner, spring_stiffness=2 * corner.spring_stiffness)
+        for name, corner in preset.corners.items()
+    }
+    edited, renamed = preset.replace(corners=stiffer), preset.replace(name="mycar")
+    assert edited.name == "wu2020" and not cs.is_wu2020(edited) and cs.is_wu2020(renamed)
+    edited_text = " ".join(_errata(edited, report, forecasts, wu2020))
+    assert "README erratum 9 compares the wu2020 car's" in edited_text
+    assert "for the wu2020 car" not in edited_text
+    assert "preset's springs are chosen" not in edited_text  # not this car's springs
+    assert "for the wu2020 car" in " ".join(_errata(renamed, report, forecasts, wu2020))
 
 
 def test_tables_compare_the_noise_free_quarter_cars_while_the_forecasts_read_the_noise(study):

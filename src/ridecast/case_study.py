@@ -669,11 +669,27 @@ def body_mode_frequencies(modes: list[Any]) -> dict[str, float]:
     return frequencies
 
 
-def _frequency_agreement(frequency_hz: dict[str, float | None]) -> str:
+def is_wu2020(vehicle: Any) -> bool:
+    """Whether ``vehicle`` is the ``wu2020`` preset's car (body, corners and seat; any name):
+    what README erratum 9 compares with the paper. By name alone, a copy of the preset file
+    with other corners (``ridecast vehicles wu2020 > my.toml``, edited) had been given the
+    preset's findings."""
+    from ridecast.vehicle import load_vehicle
+
+    preset = load_vehicle("wu2020")
+    return (vehicle.body, vehicle.corners, vehicle.seat) == (
+        preset.body,
+        preset.corners,
+        preset.seat,
+    )
+
+
+def _frequency_agreement(frequency_hz: dict[str, float | None], wu2020: bool = True) -> str:
     """Whether the full car's heave mode agrees with the paper's "first natural frequency" of
     1.2 Hz (given to 0.1 Hz: within 0.05 Hz), said with the numbers, with the lowest body
     mode when it is another (the paper's "first" then is not ours), and whether the quarter
-    cars' frequencies agree (wu2020's springs are chosen to give them: no test of the car)."""
+    cars' frequencies agree (``wu2020``, the preset's car: its springs are chosen to give
+    them, no test of the car)."""
     heave = frequency_hz["full_heave_mode"]
     paper = PAPER_TABLE_4["frequency_hz"]
     if heave is None:
@@ -695,10 +711,8 @@ def _frequency_agreement(frequency_hz: dict[str, float | None]) -> str:
     papers = (paper["front_quarter"], paper["rear_quarter"])
     pairs = f"{quarters[0]:.2f} / {quarters[1]:.2f} Hz"
     if all(abs(ours - theirs) <= 0.05 for ours, theirs in zip(quarters, papers, strict=True)):
-        return (
-            f"{text}; the quarter cars' {pairs} agree with 1.3 / 1.1 (the wu2020 preset's "
-            "springs are chosen to give them)"
-        )
+        chosen = " (the wu2020 preset's springs are chosen to give them)" if wu2020 else ""
+        return f"{text}; the quarter cars' {pairs} agree with 1.3 / 1.1{chosen}"
     return f"{text}; the quarter cars' {pairs} do not agree with 1.3 / 1.1"
 
 
@@ -742,6 +756,7 @@ def _errata(
     vehicle: Any, report: Any, forecasts: dict, frequency_hz: dict[str, float | None]
 ) -> list[str]:
     errata = list(report.warnings)
+    preset = is_wu2020(vehicle)
     heights = sorted({c.roll_center_height for c in vehicle.corners.values()})
     inertia = report.decoupled_inertia["roll"], report.decoupled_inertia_textbook["roll"]
     seat_use = (
@@ -752,7 +767,7 @@ def _errata(
     levels = (
         "the acceleration levels and several differences and orderings do not (README "
         "erratum 9, for the wu2020 car)"
-        if vehicle.name == "wu2020"
+        if preset
         else "README erratum 9 compares the wu2020 car's levels, differences and orderings "
         "with the paper's"
     )
@@ -787,7 +802,8 @@ def _errata(
         "and F_p (statically indeterminate, README erratum 8): the forecast takes the rig's "
         "measured corner forces.",
         "The paper gives no corner, seat or tyre values, no speed, road realisation or control "
-        f"law: its tables are reproduced in form only; {_frequency_agreement(frequency_hz)}; "
+        "law: its tables are reproduced in form only; "
+        f"{_frequency_agreement(frequency_hz, preset)}; "
         f"{levels}.",
     ]
     paper = forecasts["passive"]["paper"].channels["pitch_acc"]
