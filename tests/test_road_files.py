@@ -163,3 +163,25 @@ def test_distances_rounded_to_mm_on_inch_steps_are_uniform(tmp_path, step):
     assert missing.spacing is None
     jitter = np.random.default_rng(0).uniform(-1.5e-3, 1.5e-3, back.n_points)
     assert RoadProfile(np.round(back.distance + jitter, 3), back.left, back.right).spacing is None
+
+
+def test_a_header_may_name_each_columns_unit(tmp_path):
+    # 'left [mm]' had been read as the unknown column 'left [mm]' and the missing column
+    # 'left' (two lines per column); rig records took units in their headers, road files not.
+    path = tmp_path / "units.csv"
+    path.write_text("Distance [m],left [mm],right (cm),left_lateral [mm],right_lateral\n")
+    with path.open("a") as handle:
+        handle.write("0,0,0,0,0\n0.05,1.5,-0.2,3,0.004\n0.1,0,0,0,0\n")
+    road = RoadProfile.from_csv(path)
+    np.testing.assert_allclose(road.distance, [0.0, 0.05, 0.1], rtol=0, atol=0)
+    np.testing.assert_allclose(road.left, [0.0, 1.5e-3, 0.0], rtol=1e-15, atol=0)
+    np.testing.assert_allclose(road.right, [0.0, -2e-3, 0.0], rtol=1e-15, atol=0)
+    np.testing.assert_allclose(road.left_lateral, [0.0, 3e-3, 0.0], rtol=1e-15, atol=0)
+    np.testing.assert_allclose(road.right_lateral, [0.0, 0.004, 0.0], rtol=1e-15, atol=0)
+    path.write_text("distance [m],left [in],right\n0,0,0\n0.05,0.1,0\n")
+    with pytest.raises(InputError) as error:
+        RoadProfile.from_csv(path)
+    assert str(error.value) == (
+        f"{path}, line 1: column 'left [in]': unit 'in' must be one of 'm', 'mm', 'cm' (a "
+        "road file holds lengths)"
+    )

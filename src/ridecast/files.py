@@ -4,6 +4,7 @@ after a run of minutes whose results it then loses."""
 from __future__ import annotations
 
 import os
+import re
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -62,6 +63,11 @@ def directory_for_run(directory: str | Path, option: str = "--out") -> Iterator[
                 break
             folder.rmdir()
         raise
+
+
+#: A CSV column named with its unit in the header, ``travel [mm]`` or ``travel (mm)`` (rig
+#: records and road files).
+HEADER_UNIT = re.compile(r"^(?P<column>[A-Za-z_]+)\s*[\[(]\s*(?P<unit>[^\])]*?)\s*[\])]$")
 
 
 def wrong_delimiter(header: list[str]) -> str | None:

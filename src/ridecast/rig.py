@@ -65,7 +65,6 @@ from __future__ import annotations
 
 import csv
 import math
-import re
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -76,7 +75,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ridecast.checks import TIME_STEP_TOLERANCE, uneven_step
 from ridecast.errors import InputError
-from ridecast.files import without_trailing_comma, wrong_delimiter
+from ridecast.files import HEADER_UNIT, without_trailing_comma, wrong_delimiter
 from ridecast.models import GRAVITY
 from ridecast.names import RIG_SAMPLE_INTERVAL
 from ridecast.simulate import static_state
@@ -97,8 +96,6 @@ UNITS: dict[str, dict[str, float]] = {
     "suspension_force": {"N": 1.0, "kN": 1e3},
 }
 SI_UNITS = {column: next(iter(units)) for column, units in UNITS.items()}
-#: A column named with its unit in the header, ``travel [mm]`` or ``travel (mm)``.
-HEADER_UNIT = re.compile(r"^(?P<column>[A-Za-z_]+)\s*[\[(]\s*(?P<unit>[^\])]*?)\s*[\])]$")
 
 #: At most this many problems are listed for one rig directory.
 MAX_REPORTED_PROBLEMS = 25

@@ -15,7 +15,9 @@ Road file (CSV, UTF-8)::
     ...
 
 Distance in metres, strictly increasing; heights and lateral displacements in metres.
-Columns may come in any order; names are matched ignoring case and surrounding spaces.
+Columns may come in any order; names are matched ignoring case and surrounding spaces. A
+column may name its unit, ``left [mm]`` or ``distance (m)``: one of :data:`FILE_UNITS`,
+converted to metres on reading.
 """
 
 from __future__ import annotations
@@ -30,11 +32,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ridecast.errors import InputError
-from ridecast.files import without_trailing_comma, wrong_delimiter
+from ridecast.files import HEADER_UNIT, without_trailing_comma, wrong_delimiter
 from ridecast.road.spectrum import as_float
 
 REQUIRED_COLUMNS = ("distance", "left", "right")
 LATERAL_COLUMNS = ("left_lateral", "right_lateral")
+
+#: Units a road file's header may give a column (``left [mm]``), in metres per unit.
+FILE_UNITS = {"m": 1.0, "mm": 1e-3, "cm": 1e-2}
 
 #: At most this many problems are listed for one bad file.
 MAX_REPORTED_PROBLEMS = 20
@@ -292,7 +297,8 @@ def read_road_csv(path: str | Path) -> RoadProfile:
             hint = wrong_delimiter(header)
             if hint is not None:  # one line, not one per "missing" column
                 raise InputError(f"{where}, line {number}: {hint}")
-            problems += _check_header(where, number, header)
+            header, scales, unit_problems = _header_units(where, number, fields)
+            problems += unit_problems + _check_header(where, number, header)
             if problems:
                 raise InputError(problems)
             continue
@@ -328,7 +334,7 @@ def read_road_csv(path: str | Path) -> RoadProfile:
     if problems:
         raise InputError(problems)
 
-    data = np.array(rows, dtype=float).reshape(-1, len(header))
+    data = np.array(rows, dtype=float).reshape(-1, len(header)) * scales
     column = {name: data[:, header.index(name)] for name in header}
     distance = column["distance"]
     for i in range(1, distance.size):
@@ -352,6 +358,33 @@ def read_road_csv(path: str | Path) -> RoadProfile:
     return RoadProfile(
         distance, column["left"], column["right"], **lateral, description=f"read from {where}"
     )
+
+
+def _header_units(
+    where: str, number: int, cells: list[str]
+) -> tuple[list[str], NDArray[np.float64], list[str]]:
+    """The column names of a header line, each column's factor to metres and the problems:
+    a column may name its unit, ``left [mm]`` (:data:`ridecast.files.HEADER_UNIT`), one of
+    :data:`FILE_UNITS` (such a header had been read as the unknown column 'left [mm]' and
+    the missing column 'left')."""
+    names, scales, problems = [], [], []
+    for cell in cells:
+        cell = cell.strip()
+        match = HEADER_UNIT.match(cell)
+        if match is None:
+            names.append(cell.lower())
+            scales.append(1.0)
+            continue
+        names.append(match["column"].lower())
+        unit = match["unit"]
+        if unit not in FILE_UNITS:
+            allowed = ", ".join(repr(u) for u in FILE_UNITS)
+            problems.append(
+                f"{where}, line {number}: column {cell!r}: unit {unit!r} must be one of "
+                f"{allowed} (a road file holds lengths)"
+            )
+        scales.append(FILE_UNITS.get(unit, 1.0))
+    return names, np.array(scales), problems
 
 
 def _check_header(where: str, number: int, header: list[str]) -> list[str]:
