@@ -480,6 +480,26 @@ def test_sample_rate_must_match(rig_dir):
     text = (rig_dir / "rig.toml").read_text()
     (rig_dir / "rig.toml").write_text(text.replace("sample_rate = 200.0", "sample_rate = 100.0"))
     assert "differs from rig.toml sample_rate = 100 Hz" in _problems(rig_dir)
+    assert "(is the time" not in _problems(rig_dir)  # a factor of 2 is no unit slip
+
+
+def test_a_time_column_in_ms_read_as_s_is_asked_about(rig_dir):
+    # "sample rate 0.2 Hz differs from rig.toml sample_rate = 200 Hz" had said nothing of
+    # the likely cause, a logger's time in ms.
+    path = rig_dir / "front_left.csv"
+    comment, header, *rows = path.read_text().splitlines()
+    column = header.split(",").index("time")
+    scaled = []
+    for row in rows:
+        fields = row.split(",")
+        fields[column] = repr(float(fields[column]) * 1000.0)
+        scaled.append(",".join(fields))
+    path.write_text("\n".join([comment, header, *scaled]) + "\n")
+    text = _problems(rig_dir)
+    assert (
+        'front_left.csv, column time: sample rate 0.2 Hz differs from rig.toml sample_rate = '
+        '200 Hz (is the time in ms? declare time = "ms" under [corners.front_left.units])'
+    ) in text
 
 
 def test_columns(rig_dir):

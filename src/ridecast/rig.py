@@ -772,9 +772,25 @@ def _common_time_base(
         if declared_rate is not None and abs(1.0 / median - declared_rate) > (
             TIME_STEP_TOLERANCE * declared_rate
         ):
+            ratio = declared_rate * median  # 1000: time in ms read as s; 0.001: s as ms
+            hint = next(
+                (
+                    text
+                    for factor, text in (
+                        (
+                            1e3,
+                            ' (is the time in ms? declare time = "ms" under [corners.'
+                            f"{corner}.units])",
+                        ),
+                        (1e-3, " (is the time in s, declared as ms?)"),
+                    )
+                    if abs(ratio / factor - 1.0) <= 0.01
+                ),
+                "",
+            )
             problems.append(
                 f"{name}, column time: sample rate {1.0 / median:.6g} Hz differs from "
-                f"rig.toml sample_rate = {declared_rate:g} Hz"
+                f"rig.toml sample_rate = {declared_rate:g} Hz{hint}"
             )
         uniform.append(corner)
     if not uniform:
