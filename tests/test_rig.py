@@ -497,7 +497,7 @@ def test_a_time_column_in_ms_read_as_s_is_asked_about(rig_dir):
     path.write_text("\n".join([comment, header, *scaled]) + "\n")
     text = _problems(rig_dir)
     assert (
-        'front_left.csv, column time: sample rate 0.2 Hz differs from rig.toml sample_rate = '
+        "front_left.csv, column time: sample rate 0.2 Hz differs from rig.toml sample_rate = "
         '200 Hz (is the time in ms? declare time = "ms" under [corners.front_left.units])'
     ) in text
 
