@@ -252,6 +252,19 @@ def test_missing_and_unreadable_files(tmp_path, capsys):
     assert "Traceback" not in capsys.readouterr().err
 
 
+def test_a_rig_toml_given_as_the_vehicle_is_said_to_be_one(tmp_path, capsys):
+    # It had given some 25 lines of unknown and missing keys.
+    virtual = tmp_path / "virtual.toml"
+    virtual.write_text('vehicle = "wu2020"\nsample_rate = 200.0\nvirtual = true\n')
+    measured = tmp_path / "measured.toml"
+    measured.write_text('[corners.front_left]\nfile = "fl.csv"\nsprung_mass = 340.0\n')
+    for path, found in ((virtual, "sample_rate, virtual, vehicle"), (measured, "corner files")):
+        assert main(["modes", "--vehicle", str(path)]) == 2
+        lines = capsys.readouterr().err.strip().splitlines()
+        assert len(lines) == 2 and f"rig.toml (it has {found}, no [body])" in lines[1]
+        assert "ridecast forecast DIR" in lines[1]
+
+
 def test_replace_validates(wu2020):
     import dataclasses
 

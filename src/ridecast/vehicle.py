@@ -470,6 +470,19 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "") -> Vehicle:
     problems: list[str] = []
     unknown_keys: list[str] = []  # reported, but they do not stop the value checks
     known_top = {"name", "description", "body", "seat", "corners"}
+    tables = data.get("corners")
+    corner_files = isinstance(tables, dict) and any(
+        isinstance(table, dict) and "file" in table for table in tables.values()
+    )
+    rig_keys = [key for key in ("sample_rate", "virtual", "vehicle") if key in data]
+    if "body" not in data and (rig_keys or corner_files):
+        # a rig.toml given for a vehicle had been some 25 lines of unknown and missing keys
+        raise VehicleError(
+            f"vehicle file {source or data.get('name')!r}: a rig directory's rig.toml (it has "
+            f"{', '.join(rig_keys) or 'corner files'}, no [body]), not a vehicle file: give a "
+            "preset name or a vehicle TOML file (ridecast vehicles NAME prints one); a rig "
+            "directory is read by ridecast forecast DIR"
+        )
     for key in data:
         if key not in known_top:
             unknown_keys.append(f"{key}: unknown key (allowed: {', '.join(sorted(known_top))})")
