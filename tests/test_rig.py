@@ -429,6 +429,9 @@ def test_the_odd_file_is_the_one_named(rig_dir):
 def test_missing_pieces(rig_dir, tmp_path):
     (rig_dir / "rear_left.csv").unlink()
     assert "rear_left.csv: missing" in _problems(rig_dir)
+    (rig_dir / "rear_left.csv").mkdir()  # it had been said "missing" too
+    assert "rear_left.csv: a directory, not a file" in _problems(rig_dir)
+    (rig_dir / "rear_left.csv").rmdir()
     text = (rig_dir / "rig.toml").read_text()
     start = text.index("[corners.front_right]")
     end = text.index("[corners.rear_left]")

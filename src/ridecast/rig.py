@@ -556,7 +556,8 @@ def _read_corner_csv(
     problems naming file, line and column."""
     name = path.name
     if not path.is_file():
-        problems.append(f"{name}: missing (expected in the rig directory)")
+        kind = "a directory, not a file" if path.is_dir() else "missing"  # it read "missing"
+        problems.append(f"{name}: {kind} (expected in the rig directory)")
         return None
     before = len(problems)
     try:
