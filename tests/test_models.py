@@ -487,6 +487,16 @@ def test_model_errors(wu2020):
     assert models.full14(no_seat).n_dofs == 13
 
 
+@pytest.mark.parametrize("name", ["quarter", "half", "full7", "full8", "full14"])
+def test_builders_refuse_a_preset_name_for_the_vehicle(name):
+    """``load_vehicle`` takes a preset's name, the builders a Vehicle: a name given to them
+    is an InputError that says how to load it (it was an AttributeError on ``str.body``)."""
+    from ridecast.errors import InputError
+
+    with pytest.raises(InputError, match=r"a str \('wu2020'\) is not a ridecast Vehicle"):
+        models.build("wu2020", name)
+
+
 def test_response_is_linear_in_parameters_scaling():
     """Scaling every mass, stiffness and damping by the same factor leaves the poles alone."""
     v = random_vehicle(7)

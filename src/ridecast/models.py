@@ -400,6 +400,18 @@ def _finish(
 # Builders
 
 
+def check_vehicle(vehicle: Any) -> Vehicle:
+    """``vehicle`` if it is a :class:`~ridecast.vehicle.Vehicle`, else an
+    :class:`~ridecast.errors.InputError` saying how to get one (a preset's name given for it
+    had raised an AttributeError)."""
+    if not isinstance(vehicle, Vehicle):
+        raise InputError(
+            f"vehicle: a {type(vehicle).__name__} ({vehicle!r:.40}) is not a ridecast Vehicle; "
+            "load one with ridecast.load_vehicle(preset name or path)"
+        )
+    return vehicle
+
+
 def quarter_car(
     vehicle: Vehicle, corner: str = "front_left", sprung_mass: float | None = None
 ) -> LinearModel:
@@ -409,6 +421,7 @@ def quarter_car(
     must pass the check of a vehicle file's masses (:func:`ridecast.vehicle.check_mass`: a
     finite number from 1e-3 to 1e6 kg).
     """
+    check_vehicle(vehicle)
     check_corner(corner)
     if sprung_mass is None:
         sprung_mass = corner_masses(vehicle)[corner]
@@ -448,7 +461,7 @@ def half_car(vehicle: Vehicle) -> LinearModel:
     the mean of the left and right wheel inputs. The body carries the full mass and pitch
     inertia; the seat, if any, is left out.
     """
-    b = vehicle.body
+    b = check_vehicle(vehicle).body
     asm = Assembler(["heave", "pitch", "front_wheel", "rear_wheel"], ["front_road", "rear_road"])
     asm.add_mass({"heave": 1.0}, b.mass)
     asm.add_mass({"pitch": 1.0}, b.pitch_inertia)
@@ -580,7 +593,7 @@ def full_car(vehicle: Vehicle, seat: bool = False, lateral: bool = False) -> Lin
     only: as in the paper's Eq. 2, the seat's mass is not in the lateral mass or the yaw
     inertia (80 kg on wu2020's 1182 kg body: 6 % of the lateral mass).
     """
-    b = vehicle.body
+    b = check_vehicle(vehicle).body
     if seat and vehicle.seat is None:
         raise InputError(
             f"vehicle {vehicle.name!r} has no [seat]: the model needs one (models without "
@@ -690,7 +703,7 @@ def full14(vehicle: Vehicle) -> LinearModel:
 
     Has 14 DOF when the vehicle has a seat, 13 without.
     """
-    return full_car(vehicle, seat=vehicle.seat is not None, lateral=True)
+    return full_car(vehicle, seat=check_vehicle(vehicle).seat is not None, lateral=True)
 
 
 _BUILDERS: dict[str, Callable[..., LinearModel]] = {
