@@ -463,6 +463,34 @@ def test_channel_errors_definitions():
     assert double["zero"]["relative_rms_error"] is None  # JSON null, not NaN
 
 
+def test_forecast_error_refuses_a_reference_off_the_rig_time_base(paper_car_case):
+    """A reference sampled at another step (every second sample: 2 dt), cut short, or of
+    several realisations is named, not broadcast (numpy's 'operands could not be broadcast'
+    for the first two; a batch of R realisations had broadcast against the forecast and
+    averaged its errors over them); one realisation of a Response, (1, n_time), is the
+    reference itself."""
+    vehicle, records, reference = paper_car_case
+    n = len(records.time)
+    for bad, shape in [
+        ({k: v[::2] for k, v in reference.items()}, (n + 1) // 2),
+        ({k: v[:100] for k, v in reference.items()}, 100),
+        ({k: np.stack([v, v]) for k, v in reference.items()}, f"2, {n}"),
+    ]:
+        with pytest.raises(InputError, match=rf"reference\['heave_acc'\]: shape \({shape},?\)"):
+            fc.forecast_error(records, vehicle, ("paper",), reference=bad)
+    row = {k: v[None] for k, v in reference.items()}
+    errors = fc.forecast_error(records, vehicle, ("paper",), reference=row)
+    assert errors == fc.forecast_error(records, vehicle, ("paper",), reference=reference)
+
+
+def test_forecast_error_refuses_one_method_name_as_a_string(paper_car_case):
+    """A string is a sequence of letters: methods='paper' had been read as 'p', 'a', ...
+    and failed on "method 'p'", which names no method the user gave."""
+    vehicle, records, reference = paper_car_case
+    with pytest.raises(InputError, match=r"methods = 'paper': a tuple of method names"):
+        fc.forecast_error(records, vehicle, "paper", reference=reference)
+
+
 def test_bad_method_and_cli(tmp_path, paper_car_case, capsys):
     vehicle, records, _ = paper_car_case
     with pytest.raises(InputError, match="method 'magic'"):

@@ -1229,7 +1229,10 @@ def channel_errors(
 
     ``relative_rms_error = rms(f - r) / rms(r)``; ``peak_error = (max|f| - max|r|) / max|r|``
     (signed); None (JSON null) where the reference is zero, as roll on identical tracks;
-    also ``rms_forecast`` and ``rms_reference`` [SI]. Only channels present in both.
+    also ``rms_forecast`` and ``rms_reference`` [SI]. Only channels present in both; each
+    reference channel must have the forecast's shape (n_time,) (or (1, n_time), one
+    realisation of a :class:`~ridecast.simulate.Response`): a reference at another time step,
+    of another length or of several realisations is an InputError, not a broadcast.
     """
     out = {}
     for name, values in forecast_channels.items():
@@ -1237,6 +1240,14 @@ def channel_errors(
             continue
         ref = np.asarray(reference[name], dtype=float)
         f = np.asarray(values, dtype=float)
+        if ref.shape == (1, *f.shape):
+            ref = ref[0]
+        if ref.shape != f.shape:
+            raise InputError(
+                f"reference[{name!r}]: shape {ref.shape}, but the forecast's is {f.shape} "
+                "(the rig's time base): the reference must be sampled at the rig's times, "
+                "one realisation (ridecast.forecast.direct_simulation gives it)"
+            )
         rms_ref = float(np.sqrt(np.mean(ref**2)))
         peak_ref = float(np.max(np.abs(ref)))
         if rms_ref < ZERO_REFERENCE_RMS:  # e.g. roll on identical tracks: no relative error
@@ -1281,6 +1292,8 @@ def forecast_error(
     -------
     dict: method -> channel -> {relative_rms_error, peak_error, rms_forecast, rms_reference}.
     """
+    if isinstance(methods, str):  # iterated, a name would be read letter by letter
+        raise InputError(f"methods = {methods!r}: a tuple of method names, e.g. ({methods!r},)")
     check_error_reference(records, controller, methods)
     if reference is None:
         reference = direct_simulation(records, vehicle, controller=controller)
