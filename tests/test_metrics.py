@@ -536,6 +536,33 @@ def test_ride_summary_rejects_bad_static_load_naming_the_corner():
         metrics.ride_summary(channels, FS, static_tire_loads={"front_left": -1.0})
 
 
+def test_ride_summary_refuses_channels_of_two_runs():
+    """Channels of two runs in one mapping cannot share one fs: a seat record at half the
+    rate (every second sample of a run at FS), read at FS, had given its a_w at twice its
+    frequencies, silently; channels of another realisation count are refused as well."""
+    rng = np.random.default_rng(5)
+    seat, heave = rng.normal(size=(2, 3, 4000))
+    with pytest.raises(InputError, match=r"seat_acc has shape \(3, 2000\) but heave_acc"):
+        metrics.ride_summary({"seat_acc": seat[:, ::2], "heave_acc": heave}, FS)
+    with pytest.raises(InputError, match=r"seat_acc has shape \(1, 4000\) but heave_acc"):
+        metrics.ride_summary({"seat_acc": seat[:1], "heave_acc": heave}, FS)
+
+
+def test_ride_summary_names_what_it_cannot_read():
+    """A Response (not a mapping) had raised AttributeError on ``.items``; a seat channel
+    named but absent had left the comfort silently None (only the default ``seat_acc`` may
+    be absent: a model without a seat)."""
+    from ridecast.simulate import Response
+
+    time = np.arange(100) / FS
+    response = Response(time, ["seat_acc"], np.zeros((1, 1, 100)))
+    with pytest.raises(InputError, match=r"pass response\.as_dict\(\)"):
+        metrics.ride_summary(response, FS)
+    with pytest.raises(InputError, match=r"seat_channel = 'driver_acc': not among"):
+        metrics.ride_summary({"seat_acc": np.ones(100)}, FS, seat_channel="driver_acc")
+    assert metrics.ride_summary({"heave_acc": np.ones(100)}, FS)["comfort"] is None
+
+
 def test_an_offset_is_removed_without_a_start_up_transient():
     # Gravity left in the record (9.81 m/s^2) under a 0.5 m/s^2 sine at 5 Hz, 60 s (whole
     # periods): the 0.4 Hz high-pass removes the offset; started from rest it rang through

@@ -1031,15 +1031,17 @@ def ride_summary(
     Parameters
     ----------
     channels : mapping of str to array_like
-        Output channels (SI units), time on the last axis; leading axes (realisations) are
-        kept in every result.
+        Output channels (SI units), time on the last axis, all of one shape (those of one
+        response: :meth:`ridecast.simulate.Response.as_dict`); leading axes (realisations)
+        are kept in every result.
     fs : float
         Sampling frequency [Hz].
     static_tire_loads : mapping, optional
         Static tyre load [N] per corner, keyed by the channel name (``"front_left_tire_force"``)
         or the corner name (``"front_left"``). Enables the dynamic load coefficients.
     seat_channel : str
-        Channel with the vertical seat acceleration [m/s^2] (default ``"seat_acc"``).
+        Channel with the vertical seat acceleration [m/s^2] (default ``"seat_acc"``; without
+        it the comfort is None, but another name that is not a channel is an InputError).
     seat_weighting : str
         Weighting for the seat channel (default Wk, ISO 2631-1 vertical comfort).
 
@@ -1073,10 +1075,27 @@ def ride_summary(
         ISO 2631-1:1997 6.2.1 and 6.3.3): a bump, a pothole.
     """
     fs = _check_fs(fs)
+    if not isinstance(channels, Mapping):  # a Response had raised AttributeError on .items
+        raise InputError(
+            f"channels: a {type(channels).__name__} is not a mapping of channel name to "
+            "array; for a ridecast Response pass response.as_dict(), response.fs and "
+            "static_tire_loads=response.attrs['static_tire_loads']"
+        )
     data = {name: _as_signal(values, name) for name, values in channels.items()}
     for name, x in data.items():
         if not x.size:  # a leading axis of length 0 (no realisations) has nothing to sum up
             raise InputError(f"{name}: shape {x.shape} holds no record (a leading axis of 0)")
+    shapes = {x.shape: name for name, x in data.items()}
+    if len(shapes) > 1:  # channels of two runs: one fs cannot hold for both
+        (first, one), (second, other) = list(shapes.items())[:2]
+        raise InputError(
+            f"channels: {one} has shape {first} but {other} {second}: the channels must be "
+            "those of one response (one time step and duration, the same realisations)"
+        )
+    if seat_channel != "seat_acc" and seat_channel not in data:  # named, so meant to be there
+        raise InputError(
+            f"seat_channel = {seat_channel!r}: not among the channels ({', '.join(data)})"
+        )
     tire_channels = [name for name in data if name.endswith("_tire_force")]
     known = set(tire_channels) | {name[: -len("_tire_force")] for name in tire_channels}
     unknown = sorted(set(static_tire_loads or {}) - known)
