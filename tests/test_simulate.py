@@ -449,6 +449,29 @@ def test_response_files_round_trip(tmp_path, wu2020):
         response.to_csv(tmp_path / "x.csv", realization=2)
 
 
+def test_response_lookups_refuse_what_it_does_not_hold(tmp_path):
+    """A channel it does not hold is an InputError (still a KeyError, as a mapping's
+    lookup); a realisation index that is not an integer is an InputError (numpy's
+    IndexError before); one counted from the end is written as the realisation it is
+    (the CSV's header had said 'realisation -1')."""
+    values = np.arange(2 * 1 * 5, dtype=float).reshape(2, 1, 5)
+    response = Response(np.arange(5) * 0.01, ["heave_acc"], values)
+    with pytest.raises(InputError, match=r"channel 'seat_acc': not in the response; available"):
+        response["seat_acc"]
+    with pytest.raises(KeyError):
+        response["seat_acc"]
+    for bad in (1.5, "1", True):
+        with pytest.raises(InputError, match=r"realization = .*: must be an integer 0\.\.1"):
+            response.as_dict(realization=bad)
+        with pytest.raises(InputError, match=r"must be an integer 0\.\.1"):
+            response.to_csv(tmp_path / "x.csv", realization=bad)
+    assert np.array_equal(response.as_dict(np.int64(1))["heave_acc"], values[1, 0])
+    response.to_csv(tmp_path / "last.csv", realization=-1)
+    header = (tmp_path / "last.csv").read_text().splitlines()[0]
+    assert header.startswith("# ridecast response, realisation 1;")
+    assert np.array_equal(Response.from_csv(tmp_path / "last.csv").values[0], values[1])
+
+
 def test_netcdf_from_before_the_json_copy_keeps_its_dict_attributes(tmp_path):
     # Files written before ridecast_attrs held dicts as JSON text attributes: still decoded.
     xr = pytest.importorskip("xarray")

@@ -21,6 +21,14 @@ class InputError(ValueError):
         super().__init__("\n".join(self.problems))
 
 
+class ChannelError(InputError, KeyError):
+    """A channel name that a response does not hold; a KeyError too, so a lookup by name
+    behaves as a mapping's for code that catches that."""
+
+    def __str__(self) -> str:  # the message as it is (KeyError's own str quotes it)
+        return "\n".join(self.problems)
+
+
 class VehicleError(InputError):
     """A vehicle description that is missing, malformed or physically inconsistent."""
 

@@ -67,6 +67,7 @@ import ctypes
 import glob
 import json
 import math
+import numbers
 import os
 import re
 import threading
@@ -81,7 +82,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from ridecast.checks import TIME_STEP_TOLERANCE, real_array, uneven_step
-from ridecast.errors import InputError, RidecastWarning, user_stacklevel
+from ridecast.errors import ChannelError, InputError, RidecastWarning, user_stacklevel
 
 if TYPE_CHECKING:
     import xarray
@@ -757,7 +758,9 @@ class Response:
 
     def __getitem__(self, channel: str) -> NDArray[np.float64]:
         if channel not in self.channels:
-            raise KeyError(f"channel {channel!r}; available: {', '.join(self.channels)}")
+            raise ChannelError(
+                f"channel {channel!r}: not in the response; available: {', '.join(self.channels)}"
+            )
         return self.values[:, self.channels.index(channel), :]
 
     def __contains__(self, channel: object) -> bool:
@@ -782,14 +785,19 @@ class Response:
         """channel -> (n_realizations, n_time) array, or (n_time,) for one realisation."""
         if realization is None:
             return {c: self.values[:, i, :] for i, c in enumerate(self.channels)}
-        self._check_realization(realization)
+        realization = self._check_realization(realization)
         return {c: self.values[realization, i, :] for i, c in enumerate(self.channels)}
 
-    def _check_realization(self, realization: int) -> None:
-        if not -self.realizations <= realization < self.realizations:
+    def _check_realization(self, realization: Any) -> int:
+        """``realization`` as an index 0..n-1 (one from the end, -n..-1, counted forward)."""
+        n = self.realizations
+        if isinstance(realization, bool) or not isinstance(realization, numbers.Integral):
+            raise InputError(f"realization = {realization!r}: must be an integer 0..{n - 1}")
+        if not -n <= realization < n:
             raise InputError(
-                f"realization = {realization!r}: must be in 0..{self.realizations - 1}"
+                f"realization = {realization!r}: must be in 0..{n - 1} (or -{n}..-1 from the end)"
             )
+        return int(realization) % n
 
     def to_xarray(self) -> xarray.Dataset:
         """An ``xarray.Dataset``: one variable per channel, dims (realization, time)."""
@@ -884,7 +892,7 @@ class Response:
         Full float precision (17 significant digits), so :meth:`from_csv` reads it back
         exactly, attributes included.
         """
-        self._check_realization(realization)
+        realization = self._check_realization(realization)  # the header names it 0..n-1
         bad = [c for c in self.channels if "," in c or "\n" in c]
         if bad:  # the header could not be read back
             raise InputError(f"channels {bad!r}: a CSV column name cannot hold a comma or newline")
