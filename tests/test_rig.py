@@ -221,6 +221,16 @@ def test_noise_is_relative_rms_and_seeded(vehicle):
         rig.virtual_rig_from_inputs(vehicle, inputs, noise=1.5)
 
 
+def test_virtual_rig_names_inputs_it_cannot_take(vehicle):
+    """Wheel inputs given for the time (a natural slip: the inputs hold it) had raised
+    float()'s TypeError; text in the road had raised numpy's ValueError."""
+    inputs = road_wheel_inputs(vehicle, 20.0, 1.0, dt=0.005, road="iso8608:C", seed=1)
+    with pytest.raises(InputError, match=r"time: a WheelInputs, not an array; .*_from_inputs"):
+        rig.virtual_rig(vehicle, inputs, inputs.vertical, speed=20.0)
+    with pytest.raises(InputError, match=r"road = .*: must be wheel inputs \[m\], not text"):
+        rig.virtual_rig(vehicle, inputs.time, [["0.0"] * inputs.time.size] * 4)
+
+
 # ------------------------------------------------------------------------------- validation
 
 

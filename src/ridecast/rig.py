@@ -73,7 +73,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ridecast.checks import TIME_STEP_TOLERANCE, uneven_step
+from ridecast.checks import TIME_STEP_TOLERANCE, real_array, uneven_step
 from ridecast.errors import InputError
 from ridecast.files import HEADER_UNIT, without_trailing_comma, wrong_delimiter
 from ridecast.models import GRAVITY
@@ -1135,8 +1135,14 @@ def virtual_rig(
     -------
     RigRecords, or (RigRecords, {prefix: channels}) with ``extra_models``.
     """
-    time = np.asarray(time, dtype=float)
-    road = np.asarray(road, dtype=float)
+    for name, value in (("time", time), ("road", road)):
+        if hasattr(value, "vertical"):  # WheelInputs: float() had raised a TypeError
+            raise InputError(
+                f"{name}: a {type(value).__name__}, not an array; for wheel inputs call "
+                "ridecast.rig.virtual_rig_from_inputs(vehicle, inputs)"
+            )
+    time = real_array(time, "time", "sample times [s]")
+    road = real_array(road, "road", "wheel inputs [m]")
     if time.ndim != 1 or time.size < 2:
         raise InputError(f"time: shape {time.shape} must be (n_t,) with n_t >= 2")
     steps = np.diff(time)
