@@ -472,6 +472,35 @@ def test_response_lookups_refuse_what_it_does_not_hold(tmp_path):
     assert np.array_equal(Response.from_csv(tmp_path / "last.csv").values[0], values[1])
 
 
+def test_inputs_of_another_wheelbase_are_refused(wu2020):
+    """Inputs of one car reused for a variant with its rear axle 0.5 m further back: the rear
+    wheels would see the road 25 ms early at 20 m/s, and nothing said so (pitch_acc RMS 0.598
+    against 0.622 rad/s^2 over 10 s of class C, seed 1). The quarter car has one wheel and no delay to get wrong; a rig's inputs
+    carry no wheelbase and are not checked."""
+    import dataclasses
+
+    from ridecast import control, rig
+    from ridecast.road import iso8608_profile, wheel_inputs
+
+    longer = wu2020.replace(body=dataclasses.replace(wu2020.body, cg_to_rear_axle=2.0))
+    profile = iso8608_profile("C", 60.0, 0.02, seed=1)
+    inputs = wheel_inputs(profile, wu2020, 20.0, 1.0, 1e-3)
+    message = r"made for a wheelbase of 2\.6 m, but the model's vehicle 'wu2020' has 3\.1 m"
+    for name in ("half", "full7", "full8", "full14"):
+        with pytest.raises(InputError, match=message):
+            simulate(models.build(longer, name), inputs)
+    with pytest.raises(InputError, match=message):
+        control.simulate_controlled("full8", longer, inputs, control.Skyhook())
+    with pytest.raises(InputError, match=r"made for a wheelbase of 2\.6 m, but vehicle"):
+        rig.virtual_rig_from_inputs(longer, inputs)
+    own = simulate(models.build(longer, "full8"), wheel_inputs(profile, longer, 20.0, 1.0, 1e-3))
+    assert own.realizations == 1
+    quarter = models.build(longer, "quarter", corner="rear_left")
+    assert simulate(quarter, inputs).realizations == 1
+    unknown = dataclasses.replace(inputs, wheelbase=None)  # as a rig's signals
+    assert simulate(models.build(longer, "full8"), unknown).realizations == 1
+
+
 def test_netcdf_from_before_the_json_copy_keeps_its_dict_attributes(tmp_path):
     # Files written before ridecast_attrs held dicts as JSON text attributes: still decoded.
     xr = pytest.importorskip("xarray")

@@ -78,7 +78,7 @@ from ridecast.errors import InputError
 from ridecast.files import HEADER_UNIT, without_trailing_comma, wrong_delimiter
 from ridecast.models import GRAVITY
 from ridecast.names import RIG_SAMPLE_INTERVAL
-from ridecast.simulate import static_state
+from ridecast.simulate import WHEELBASE_TOLERANCE, static_state
 from ridecast.vehicle import CORNERS, Vehicle
 
 #: Required CSV columns, in the order written.
@@ -1325,10 +1325,21 @@ DEFAULT_DT = RIG_SAMPLE_INTERVAL
 
 
 def virtual_rig_from_inputs(vehicle: Vehicle, inputs: Any, **options: Any) -> RigRecords:
-    """:func:`virtual_rig` on :class:`ridecast.road.WheelInputs` (one road, not a batch)."""
+    """:func:`virtual_rig` on :class:`ridecast.road.WheelInputs` (one road, not a batch)
+    made for ``vehicle``'s wheelbase (the forecast's reference drives the full car on them)."""
     vertical = np.asarray(inputs.vertical, dtype=float)
     if vertical.ndim != 2:
-        raise InputError("wheel inputs: a batch of roads; give one realisation")
+        raise InputError(
+            "wheel inputs: a batch of roads; give one realisation (the wheel inputs of "
+            "profile.realization(i))"
+        )
+    made_for = getattr(inputs, "wheelbase", None)
+    if made_for is not None and abs(made_for - vehicle.wheelbase) > WHEELBASE_TOLERANCE:
+        raise InputError(
+            f"wheel inputs: made for a wheelbase of {made_for:g} m, but vehicle "
+            f"{vehicle.name!r} has {vehicle.wheelbase:g} m: make them with "
+            "ridecast.road.wheel_inputs(profile, vehicle, ...)"
+        )
     return virtual_rig(
         vehicle,
         inputs.time,

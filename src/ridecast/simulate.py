@@ -606,6 +606,31 @@ def time_grid(wheel_inputs: Any) -> tuple[NDArray[np.float64], float]:
     return time, dt
 
 
+#: Difference between the wheelbase that wheel inputs were made for and the model's above
+#: which :func:`check_wheelbase` refuses them [m]: 1 mm, below any road's sample spacing,
+#: above the rounding of a wheelbase given as a number (2.6 for 1.1 + 1.5).
+WHEELBASE_TOLERANCE = 1e-3
+
+
+def check_wheelbase(model: Any, wheel_inputs: Any) -> None:
+    """Refuse wheel inputs whose rear wheels were delayed for another wheelbase than the
+    model's (inputs of one vehicle reused for a variant with other axle positions: the
+    rear axle then sees the road at the wrong time, and pitch comes out wrong without a
+    sign; wu2020's inputs on l_r = 2.0 m gave pitch_acc 0.598 against 0.622 rad/s^2).
+    Inputs without a ``wheelbase`` (a rig's signals) and the quarter car, which has one
+    wheel, are not checked."""
+    made_for = getattr(wheel_inputs, "wheelbase", None)
+    if made_for is None or model.name == "quarter":
+        return
+    wheelbase = float(model.vehicle.wheelbase)
+    if abs(float(made_for) - wheelbase) > WHEELBASE_TOLERANCE:
+        raise InputError(
+            f"wheel_inputs: made for a wheelbase of {float(made_for):g} m, but the model's "
+            f"vehicle {model.vehicle.name!r} has {wheelbase:g} m: make its inputs with "
+            "ridecast.road.wheel_inputs(profile, vehicle, ...) from the same profile"
+        )
+
+
 def wheel_input_array(wheel_inputs: Any, name: str, n_time: int) -> NDArray[np.float64]:
     """``wheel_inputs.<name>`` (e.g. ``vertical``, ``vertical_velocity``) as a float array of
     shape (n_realizations, 4, n_time), given as (4, n_time) or that; an InputError naming it
@@ -1148,6 +1173,7 @@ def simulate(
 
     check_model(model)
     time, dt = time_grid(wheel_inputs)
+    check_wheelbase(model, wheel_inputs)
     lateral = getattr(wheel_inputs, "lateral", None)
     mapping, _ = _input_map(model, lateral is not None)
     use_lateral = mapping.shape[1] == 16

@@ -38,6 +38,7 @@ from ridecast.errors import InputError, RidecastWarning
 from ridecast.models import LinearModel, StateSpace, build, check_model
 from ridecast.simulate import (
     Response,
+    check_wheelbase,
     run_attributes,
     static_state,
     time_grid,
@@ -258,6 +259,7 @@ def run_controlled(
         substeps = int(substeps)
     time, dt = time_grid(wheel_inputs)
     model = prepare_model(model, vehicle, controller, **model_options)
+    check_wheelbase(model, wheel_inputs)
     the_plant = plant(model)
     laws = feedback(the_plant, controller)
     road = road_input(model, wheel_inputs)

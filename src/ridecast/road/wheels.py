@@ -71,6 +71,9 @@ class WheelInputs:
         Names of the corner axis (``CORNERS``).
     front_position
         Distance of the front axle along the profile at each time, or None (rig). [m]
+    wheelbase
+        l_f + l_r of the vehicle the rear inputs were delayed for (:func:`wheel_inputs`), or
+        None (a rig's signals); a full or half car of another wheelbase refuses them. [m]
     """
 
     time: NDArray[np.float64]
@@ -81,6 +84,7 @@ class WheelInputs:
     speed: float = 0.0
     corners: tuple[str, ...] = CORNERS
     front_position: NDArray[np.float64] | None = None
+    wheelbase: float | None = None
 
     @property
     def n_realizations(self) -> int | None:
@@ -298,6 +302,7 @@ def wheel_inputs(
         lateral_velocity=lateral_velocity,
         speed=speed,
         front_position=front,
+        wheelbase=wheelbase,
     )
 
 
