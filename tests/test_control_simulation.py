@@ -393,7 +393,7 @@ def test_energy_balance_of_a_free_decay(wu2020, law):
     x0[base.dofs.index("heave")] = 0.05
     x0[base.dofs.index("pitch")] = 0.02
     x0[n + base.dofs.index("roll")] = 0.3
-    run = run_controlled("full8", wu2020, inputs, law, x0=x0)
+    run = run_controlled("full8", wu2020, inputs, law, initial_state=x0)
     model = run.model
     q, q_dot = run.states[:n, 0], run.states[n:, 0]
     energy = 0.5 * np.einsum("it,ij,jt->t", q_dot, model.mass_matrix, q_dot)
@@ -629,8 +629,8 @@ def test_a_non_finite_road_input_is_named(wu2020, law, name):
     [
         ({"substeps": float("nan")}, "substeps = nan: must be a positive integer"),
         ({"substeps": float("inf")}, "substeps = inf: must be a positive integer"),
-        ({"x0": "abc"}, "x0 = 'abc': must be numbers, not text"),
-        ({"x0": [0.0, np.nan, 0.0, 0.0]}, "x0: value nan at index 1 is not finite"),
+        ({"initial_state": "abc"}, "initial_state = 'abc': must be numbers, not text"),
+        ({"initial_state": [0.0, np.nan, 0.0, 0.0]}, "initial_state: value nan at index 1 is"),
         ({"wheel_inputs": None}, "wheel_inputs: NoneType is not ridecast.road.WheelInputs"),
         ({"longer_time": True}, r"wheel_inputs.vertical: shape \(4, 251\) must be \(4, 300\)"),
     ],

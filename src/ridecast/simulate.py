@@ -1155,7 +1155,7 @@ def simulate(
                 "controller: include_states and hold apply to the passive linear route only"
             )
         response = simulate_controlled(
-            model, None, wheel_inputs, controller, x0=initial_state, progress=progress
+            model, None, wheel_inputs, controller, initial_state=initial_state, progress=progress
         )
         if channels is None:
             return response

@@ -28,6 +28,7 @@ from numbers import Real
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ridecast.checks import real_array
 from ridecast.control.feedback import Controller, Feedback, feedback, semi_active_corners
@@ -243,7 +244,7 @@ def run_controlled(
     *,
     method: str = "auto",
     substeps: int | None = None,
-    x0: np.ndarray | None = None,
+    initial_state: ArrayLike | None = None,
     progress: Callable[[float], Any] | None = None,
     **model_options: Any,
 ) -> ControlledRun:
@@ -264,24 +265,24 @@ def run_controlled(
     laws = feedback(the_plant, controller)
     road = road_input(model, wheel_inputs)
     n_x, n_batch = the_plant.n_states, road.shape[1]
-    if x0 is None:
+    if initial_state is None:
         # At rest in static equilibrium on the road heights at t = 0, as the passive route.
         x0 = np.zeros((n_x, n_batch))
         static = static_state(model, road[: len(model.road_inputs), :, 0])
         x0[: static.shape[0]] = static
     else:
-        x0 = real_array(x0, "x0")
+        x0 = real_array(initial_state, "initial_state")
         if x0.shape not in ((n_x,), (n_batch, n_x)):
             raise InputError(
-                f"x0: shape {x0.shape} must be ({n_x},) or ({n_batch}, {n_x}) "
+                f"initial_state: shape {x0.shape} must be ({n_x},) or ({n_batch}, {n_x}) "
                 f"(states [q, q'] of model {model.name!r})"
             )
         if not np.all(np.isfinite(x0)):
             index = np.unravel_index(np.argmax(~np.isfinite(x0)), x0.shape)
             where = tuple(int(i) for i in index)
             raise InputError(
-                f"x0: value {float(x0[where])} at index {where[0] if x0.ndim == 1 else where} "
-                "is not finite: the initial state must be finite"
+                f"initial_state: value {float(x0[where])} at index "
+                f"{where[0] if x0.ndim == 1 else where} is not finite: it must be finite"
             )
         x0 = np.broadcast_to(x0, (n_batch, n_x)).T.copy()
     _check_stability(the_plant, laws, controller)
@@ -435,7 +436,7 @@ def simulate_controlled(
     *,
     method: str = "auto",
     substeps: int | None = None,
-    x0: np.ndarray | None = None,
+    initial_state: ArrayLike | None = None,
     progress: Callable[[float], Any] | None = None,
     **model_options: Any,
 ) -> Response:
@@ -450,8 +451,9 @@ def simulate_controlled(
     method : ``"auto"`` (linear route when the closed loop is linear, else the stepper),
         ``"linear"`` or ``"stepper"``.
     substeps : RK4 steps per sample interval (stepper; default from the fastest rate).
-    x0 : initial state [q, q'], shape (n_x,) or (n_realizations, n_x); default: at rest in
-        static equilibrium on the road heights at t = 0 (as :func:`ridecast.simulate.simulate`).
+    initial_state : [q, q'] at t = 0 (with the actuators' lag states, if any), shape (n_x,)
+        or (n_realizations, n_x); default: at rest in static equilibrium on the road heights
+        at t = 0 (the name and default of :func:`ridecast.simulate.simulate`'s).
     progress : called with the fraction done (stepper only; the linear route is fast).
     **model_options : builder options when ``model`` is a name (quarter: ``corner``,
         ``sprung_mass``).
@@ -487,7 +489,7 @@ def simulate_controlled(
         controller,
         method=method,
         substeps=substeps,
-        x0=x0,
+        initial_state=initial_state,
         progress=progress,
         **model_options,
     )
