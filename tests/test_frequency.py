@@ -44,8 +44,12 @@ def test_quarter_car_road_frf_matches_closed_form(wu2020):
     # Two-mass quarter car with tyre damping:
     #   (-m_s w^2 + k + j w c) Z_s = (k + j w c) Z_u
     #   (-m_u w^2 + k + j w c + k_t + j w c_t) Z_u - (k + j w c) Z_s = (k_t + j w c_t) Z_r
-    model = models.build(wu2020, "quarter", corner="front_left")
-    corner = wu2020.corners["front_left"]
+    # The preset has no tyre damping (c_t = 0), which had left the road-velocity input (its
+    # sign in H_u + j w H_u') and the c_t term of the tyre-force channel unchecked: 300 N s/m.
+    vehicle = replace_corners(wu2020, tire_damping=300.0)
+    model = models.build(vehicle, "quarter", corner="front_left")
+    corner = vehicle.corners["front_left"]
+    assert corner.tire_damping > 0.0
     m_s, m_u = model.sprung_mass, corner.unsprung_mass
     k, c, k_t, c_t = (
         corner.spring_stiffness,

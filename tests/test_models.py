@@ -406,8 +406,11 @@ def test_full14_roll_couples_lateral_below_cg(wu2020):
 
 
 def test_state_space_outputs_are_consistent(wu2020):
-    """Channel maps checked against the matrices: the tyre-force channel is k_t (u - z_w)
-    and accelerations follow M q'' = -K q - C q' + K_u u + C_u u'."""
+    """Channel maps checked against the matrices: the tyre-force channel is k_t (u - z_w) +
+    c_t (u' - z_w') and accelerations follow M q'' = -K q - C q' + K_u u + C_u u'. With tyre
+    damping (the preset has none, which had left the c_t term unchecked: its sign flipped
+    passed)."""
+    wu2020 = replace_corners(wu2020, tire_damping=300.0)
     model = models.full8(wu2020)
     ss = model.state_space(actuators=True)
     rng = np.random.default_rng(0)
