@@ -219,6 +219,84 @@ def test_forces_method_is_newton_euler():
     np.testing.assert_allclose(out["roll_acc"], 0.8 * 1000 / 1020.0, rtol=1e-9)
 
 
+def _rigid_body_records(vehicle, heave, roll, pitch, time):
+    """Rig records whose sprung accelerations are those of the body points above the corners
+    for the given body accelerations, by ISO 8855 kinematics written out here: a point at x
+    forward, y left moves by heave + y roll - x pitch."""
+    masses = corner_masses(vehicle)
+    corners = {}
+    for c in CORNERS:
+        x, y = vehicle.corner_position(c)
+        acc = heave + y * roll - x * pitch
+        corners[c] = rig.CornerRecord(
+            corner=c,
+            sprung_mass=masses[c],
+            unsprung_mass=None,
+            road=np.zeros(time.size),
+            sprung_acc=acc,
+            unsprung_acc=np.zeros(time.size),
+            travel=np.zeros(time.size),
+            suspension_force=masses[c] * acc,
+        )
+    return rig.RigRecords(time=time, corners=corners)
+
+
+def _even_car():
+    """wu2020 (with its seat) on a = b = 1.3 m and l_1 = l_2: the naive split is exact."""
+    v = load_vehicle("wu2020")
+    return v.replace(body=dataclasses.replace(v.body, cg_to_front_axle=1.3, cg_to_rear_axle=1.3))
+
+
+def test_naive_split_recovers_a_rigid_body_motion_with_iso_signs():
+    # On a car with a = b and l_1 = l_2 the corners' mean, (rear - front) / L and (left -
+    # right) / T are the exact inverse of the rigid-body kinematics: heave, roll (left side
+    # up positive) and pitch (nose down positive) come back to round-off (1e-12 of the
+    # peak). The identical tracks of test_naive_split_is_wrong_unless_a_equals_b have no
+    # roll: the roll's sign had been unchecked (flipped, the corner channels were wrong).
+    vehicle = _even_car()
+    b = vehicle.body
+    assert b.cg_to_front_axle == b.cg_to_rear_axle
+    assert b.cg_to_left_wheels == b.cg_to_right_wheels
+    time = np.arange(400) * 0.005
+    heave = 0.3 * np.sin(2 * np.pi * 1.5 * time)
+    roll = 0.5 * np.sin(2 * np.pi * 1.1 * time + 0.3)
+    pitch = 0.4 * np.sin(2 * np.pi * 0.9 * time + 1.0)
+    records = _rigid_body_records(vehicle, heave, roll, pitch, time)
+    out = fc.forecast(records, vehicle, "naive").channels
+    for name, expected in (("heave_acc", heave), ("roll_acc", roll), ("pitch_acc", pitch)):
+        np.testing.assert_allclose(out[name], expected, rtol=0, atol=1e-12, err_msg=name)
+    for c in CORNERS:
+        np.testing.assert_allclose(
+            out[f"{c}_body_acc"], records.corners[c].sprung_acc, rtol=0, atol=1e-12, err_msg=c
+        )
+
+
+@pytest.mark.parametrize("method", ["naive", "paper"])
+def test_seat_sees_the_body_point_under_it(method):
+    # The seat's base is the body point (x_s, y_s) under it: a pitch theta moves it as a
+    # heave of -x_s theta does, a roll phi as a heave of y_s phi (ISO 8855 kinematics), so
+    # the forecast seat accelerations of the two records must agree. Both runs filter the
+    # same base signal: round-off (1e-9 of the peak). The seatless exact cases had left the
+    # seat's base point unchecked (+x_s theta passed).
+    vehicle = _even_car()
+    seat = vehicle.seat
+    assert seat.x != 0.0 and seat.y != 0.0
+    time = np.arange(400) * 0.005
+    zero = np.zeros(time.size)
+    angle = 0.5 * np.sin(2 * np.pi * 2.0 * time)
+    for rotated, shifted in (
+        ((zero, zero, angle), (-seat.x * angle, zero, zero)),  # pitch
+        ((zero, angle, zero), (seat.y * angle, zero, zero)),  # roll
+    ):
+        first = fc.forecast(_rigid_body_records(vehicle, *rotated, time), vehicle, method)
+        second = fc.forecast(_rigid_body_records(vehicle, *shifted, time), vehicle, method)
+        reference = second.channels["seat_acc"]
+        assert np.max(np.abs(reference)) > 0.01
+        np.testing.assert_allclose(
+            first.channels["seat_acc"], reference, rtol=0, atol=1e-9 * np.abs(reference).max()
+        )
+
+
 @pytest.fixture(scope="module")
 def paper_car_case():
     vehicle = load_vehicle("wu2020")
