@@ -897,7 +897,7 @@ def simulate_model(
         )
         # x0: as the passive route. The static state depends on K and K_u only, so it holds
         # for the controlled model too (a semi-active law only removes passive damping).
-        run = control.run_controlled(model, None, inputs, controller, x0=x0)
+        run = control.run_controlled(model, None, inputs, controller, initial_state=x0)
         return {name: run.values[i, 0] for i, name in enumerate(run.channels)}
     if actuator_forces is not None:
         ss = model.state_space(actuators=True)
