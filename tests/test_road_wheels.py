@@ -249,6 +249,7 @@ def test_profile_event_interpolated_at_speed():
     inputs = wheel_inputs(road, 2.0, 4.0, 3.5, 0.005)
     rise_front = inputs.time[np.argmax(inputs.vertical[0] > 0.015)]
     rise_rear = inputs.time[np.argmax(inputs.vertical[2] > 0.015)]
+    # within one sample interval (0.005 s): the rise is found on the sample grid
     assert rise_front == pytest.approx((10.0 - 2.0) / 4.0, abs=0.005)
     assert rise_rear - rise_front == pytest.approx(2.0 / 4.0, abs=0.005)
     assert isinstance(road, RoadProfile)
