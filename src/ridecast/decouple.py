@@ -172,11 +172,15 @@ _UNITS = {
 
 
 def _check_positive(**values: Any) -> None:
-    """InputError naming the first of ``values`` (names of :data:`_UNITS`) that is not a
-    finite number > 0. The lengths are distances from the CG (the paper's l_f, l_r, l_2,
-    l_1), not ISO coordinates: the rear axle's x and the right wheels' y are negative, and
-    given as lengths they had made Eqs. 21-28 silent nonsense (masses of -inf..+inf)."""
+    """InputError naming the first of ``values`` named in :data:`_UNITS` (others, e.g. a
+    function's ``convention``, are passed over: ``_check_positive(**locals())`` checks a
+    function's body parameters) that is not a finite number > 0. The lengths are distances
+    from the CG (the paper's l_f, l_r, l_2, l_1), not ISO coordinates: the rear axle's x and
+    the right wheels' y are negative, and given as lengths they had made Eqs. 21-28 silent
+    nonsense (masses of -inf..+inf)."""
     for name, value in values.items():
+        if name not in _UNITS:
+            continue
         array = real_array(value, name, f"numbers [{_UNITS[name]}]")
         if not np.all(np.isfinite(array) & (array > 0)):
             distance = (
@@ -276,12 +280,7 @@ def corner_positions(
     From the distances [m] (> 0) of the CG to the front and rear axles and to the left and
     right wheels (l_f, l_r, l_2, l_1).
     """
-    _check_positive(
-        cg_to_front_axle=cg_to_front_axle,
-        cg_to_rear_axle=cg_to_rear_axle,
-        cg_to_left_wheels=cg_to_left_wheels,
-        cg_to_right_wheels=cg_to_right_wheels,
-    )
+    _check_positive(**locals())
     x = np.array([cg_to_front_axle, cg_to_front_axle, -cg_to_rear_axle, -cg_to_rear_axle])
     y = np.array([cg_to_left_wheels, -cg_to_right_wheels, cg_to_left_wheels, -cg_to_right_wheels])
     return x, y
@@ -310,13 +309,7 @@ def equivalent_corner_masses(
     >>> equivalent_corner_masses(1182.0, 1.1, 1.5, 0.8, 0.8).round(2).tolist()
     [340.96, 340.96, 250.04, 250.04]
     """
-    _check_positive(
-        mass=mass,
-        cg_to_front_axle=cg_to_front_axle,
-        cg_to_rear_axle=cg_to_rear_axle,
-        cg_to_left_wheels=cg_to_left_wheels,
-        cg_to_right_wheels=cg_to_right_wheels,
-    )
+    _check_positive(**locals())
     wheelbase = cg_to_front_axle + cg_to_rear_axle
     track = cg_to_left_wheels + cg_to_right_wheels
     longitudinal = np.array([cg_to_rear_axle, cg_to_rear_axle, cg_to_front_axle, cg_to_front_axle])
@@ -351,16 +344,7 @@ def decoupled_inertias(
     """
     if convention not in ("paper", "textbook"):
         raise InputError(f"convention = {convention!r}: must be 'paper' or 'textbook'")
-    _check_positive(
-        mass=mass,
-        roll_inertia=roll_inertia,
-        pitch_inertia=pitch_inertia,
-        yaw_inertia=yaw_inertia,
-        cg_to_front_axle=cg_to_front_axle,
-        cg_to_rear_axle=cg_to_rear_axle,
-        cg_to_left_wheels=cg_to_left_wheels,
-        cg_to_right_wheels=cg_to_right_wheels,
-    )
+    _check_positive(**locals())
     longitudinal = mass * cg_to_front_axle * cg_to_rear_axle
     lateral = mass * cg_to_left_wheels * cg_to_right_wheels
     roll_share = 0.5 if convention == "paper" else 1.0
@@ -397,16 +381,7 @@ def dynamic_indices(
     >>> {k: round(v, 3) for k, v in indices.items()}
     {'pitch': 1.092, 'roll': 1.348, 'yaw': 0.315}
     """
-    _check_positive(
-        mass=mass,
-        roll_inertia=roll_inertia,
-        pitch_inertia=pitch_inertia,
-        yaw_inertia=yaw_inertia,
-        cg_to_front_axle=cg_to_front_axle,
-        cg_to_rear_axle=cg_to_rear_axle,
-        cg_to_left_wheels=cg_to_left_wheels,
-        cg_to_right_wheels=cg_to_right_wheels,
-    )
+    _check_positive(**locals())
     longitudinal = mass * cg_to_front_axle * cg_to_rear_axle
     lateral = mass * cg_to_left_wheels * cg_to_right_wheels
     return {
