@@ -317,6 +317,18 @@ def test_road_levels_beyond_the_generators_limits_are_refused(wu2020):
     assert np.isfinite(output_rms(model, 1.0, 20.0, waviness=6.0)["heave_acc"])
 
 
+def _quarter_car_values(model):
+    """(m_s, m_u, k, c, k_t) of a quarter car model's corner [kg, kg, N/m, N s/m, N/m]."""
+    spec = model.vehicle.corners[model.corners[0]]
+    return (
+        model.sprung_mass,
+        spec.unsprung_mass,
+        spec.spring_stiffness,
+        spec.damping,
+        spec.tire_stiffness,
+    )
+
+
 def test_a_resonance_too_narrow_for_the_grid_warns_and_an_undamped_one_is_refused(wu2020):
     from scipy import integrate
 
@@ -328,14 +340,7 @@ def test_a_resonance_too_narrow_for_the_grid_warns_and_an_undamped_one_is_refuse
     # break points (the ISO 8608 road, class C, 0.011-2.83 cycles/m at 20 m/s):
     car = replace_corners(wu2020, damping=10.0)
     model = models.quarter_car(car)
-    spec = car.corners["front_left"]
-    m_s, m_u, k, c, k_t = (
-        model.sprung_mass,
-        spec.unsprung_mass,
-        spec.spring_stiffness,
-        spec.damping,
-        spec.tire_stiffness,
-    )
+    m_s, m_u, k, c, k_t = _quarter_car_values(model)
     speed = 20.0
 
     def heave_psd(f):
@@ -392,14 +397,7 @@ def test_quarter_car_rms_under_white_road_velocity_is_the_lyapunov_solution(wu20
     import scipy.linalg
 
     model = models.quarter_car(wu2020)
-    spec = wu2020.corners["front_left"]
-    m_s, m_u, k, c, k_t = (
-        model.sprung_mass,
-        spec.unsprung_mass,
-        spec.spring_stiffness,
-        spec.damping,
-        spec.tire_stiffness,
-    )
+    m_s, m_u, k, c, k_t = _quarter_car_values(model)
     speed, gd0 = 20.0, road.ISO8608_CLASSES["C"]
     white = (2 * np.pi) ** 2 * gd0 * 0.1**2 * speed
     a = np.array(
