@@ -37,7 +37,7 @@ from scipy import integrate
 
 from ridecast.checks import real_array
 from ridecast.errors import InputError
-from ridecast.models import check_model
+from ridecast.models import check_model, require_road_inputs
 from ridecast.road.spectrum import as_float
 
 #: Default resolution of the RMS frequency grid (log-spaced). At 400 points per decade the
@@ -336,11 +336,7 @@ def output_psd(
     f = _frequencies(frequency_hz)
     v = _check_speed(speed)
     vehicle = check_model(model).vehicle
-    if not model.road_inputs:
-        raise InputError(
-            f"model {model.name!r} has no road inputs (the body alone, driven by forces): "
-            "build one on its tyres (quarter, half, full7, full8, full14)"
-        )
+    require_road_inputs(model)
     _check_stable(model)
     width = _check_length(
         "track_width", vehicle.track_width if track_width is None else track_width

@@ -715,6 +715,17 @@ _BUILDERS: dict[str, Callable[..., LinearModel]] = {
 }
 
 
+def require_road_inputs(model: Any) -> None:
+    """An :class:`~ridecast.errors.InputError` for a model without road inputs (the body
+    alone, :func:`body_model`, driven by forces): nothing drives it from a road (it had
+    stopped with numpy's singular-matrix or type errors)."""
+    if not getattr(model, "road_inputs", True):
+        raise InputError(
+            f"model {model.name!r} has no road inputs (the body alone, driven by forces): "
+            "build one on its tyres (quarter, half, full7, full8, full14)"
+        )
+
+
 def check_model(model: Any) -> LinearModel:
     """``model`` if it is a :class:`LinearModel`, else an
     :class:`~ridecast.errors.InputError` saying how to build one (a Vehicle passed for its

@@ -1142,11 +1142,9 @@ def simulate(
     """
     if isinstance(channels, str):  # each letter had been reported as an unknown channel
         raise InputError(f"channels = {channels!r}: a list of channel names, e.g. [{channels!r}]")
-    if not getattr(model, "road_inputs", True):  # the body model: numpy's singular matrix
-        raise InputError(
-            f"model {model.name!r} has no road inputs (the body alone, driven by forces): "
-            "build one on its tyres (quarter, half, full7, full8, full14)"
-        )
+    from ridecast.models import check_model, require_road_inputs
+
+    require_road_inputs(model)
     if controller is not None:
         from ridecast.control import simulate_controlled
 
@@ -1169,7 +1167,6 @@ def simulate(
         attrs = dict(response.attrs)
         attrs["static_tire_loads"] = _kept_loads(attrs.get("static_tire_loads", {}), channels)
         return Response(response.time, list(channels), response.values[:, rows], attrs)
-    from ridecast.models import check_model
 
     check_model(model)
     time, dt = time_grid(wheel_inputs)
