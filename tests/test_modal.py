@@ -93,6 +93,26 @@ def test_a_statically_unstable_car_still_shows_its_modes(wu2020):
     assert eigenvalues.real.max() > 0  # the premise: it is unstable
 
 
+def test_an_overturning_instability_names_the_cg_height(wu2020):
+    import dataclasses
+
+    from ridecast.modal import static_instability
+
+    # A CG height typed in cm (55 for 0.55 m) passes the vehicle checks; full14 then said
+    # only "statically unstable, mostly lateral", not what makes it so.
+    tall = wu2020.replace(body=dataclasses.replace(wu2020.body, cg_height=55.0))
+    text = static_instability(models.full14(tall))
+    assert "overturns it about its roll axis (body.cg_height = 55 m above roll centres at" in text
+    assert "0.1-0.12 m" in text and "in m" in text
+    assert static_instability(models.full14(wu2020)) is None  # the preset is stable
+    # a quarter car's instability (no overturning element) is not blamed on the CG
+    model = models.quarter_car(wu2020)
+    unstable = type(model).__new__(type(model))
+    unstable.__dict__.update(model.__dict__)
+    object.__setattr__(unstable, "stiffness_matrix", -model.stiffness_matrix)
+    assert "cg_height" not in static_instability(unstable)
+
+
 def test_normal_modes_reject_an_unstable_stiffness(wu2020):
     from ridecast.errors import InputError
     from ridecast.modal import normal_modes

@@ -314,11 +314,23 @@ def static_instability(model: LinearModel) -> str | None:
 
 
 def _unstable_text(model: LinearModel, eigenvalue: float, dof: str) -> str:
-    return (
+    text = (
         f"stiffness matrix: not positive semi-definite (eigenvalue {eigenvalue:.4g} 1/s^2 of "
         f"K phi = w^2 M phi, mostly {dof}): the model is statically unstable and its "
         "response grows without bound"
     )
+    # The weight's overturning moment is the one negative stiffness a model holds (full14):
+    # the cause, said with the value that most often is wrong (a CG height in cm).
+    if any(e.name == "body_weight_roll" for e in model.elements):
+        vehicle = model.vehicle
+        heights = sorted({c.roll_center_height for c in vehicle.corners.values()})
+        text += (
+            f": the body's weight overturns it about its roll axis (body.cg_height = "
+            f"{vehicle.body.cg_height:g} m above roll centres at {heights[0]:g}-{heights[-1]:g}"
+            " m) more than the suspension and tyres hold it; is the CG height right (in m), or "
+            "the roll stiffness that low?"
+        )
+    return text
 
 
 def _undamped(
