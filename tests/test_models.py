@@ -396,6 +396,142 @@ def test_full14_lateral_force_is_carried_to_the_ground_in_moment_balance(
     assert sum(lateral[c] * position[c][0] for c in CORNERS) == pytest.approx(0.0, abs=1e-9)
 
 
+def _textbook_roll_under_lateral_acceleration(vehicle, acceleration):
+    """Body roll [rad] and each axle's load transfer [N] (left tyre's gain; geometric, elastic
+    and total) under a steady lateral acceleration [m/s^2] of a left-right symmetric car,
+    from the roll-axis free bodies of Gillespie (Fundamentals of Vehicle Dynamics, Ch. 8) and
+    Milliken (Race Car Vehicle Dynamics, Ch. 18), with each axle's tyres in series:
+
+    - the axles take the lateral force F = m a_y by yaw balance, F b/L front and F a/L rear,
+      at their roll centres: geometric transfer F_i h_i / T, which rolls the tyres only;
+    - the body rolls about the roll axis, h1 = h_cg - (b h_f + a h_r) / L above the CG:
+      F h1 + m g h1 phi = sum K_s,i (phi - phi_t,i), K_s = k_s T^2 / 2 per axle;
+    - each axle's tyres roll by phi_t,i = (F_i h_i + K_s,i (phi - phi_t,i)) / K_t,i, K_t =
+      k_t T^2 / 2; the elastic transfer is K_s,i (phi - phi_t,i) / T.
+
+    Magnitudes in the direction of the lean (the car leans away from the force's side)."""
+    b, width = vehicle.body, vehicle.track_width
+    front, rear = vehicle.corners["front_left"], vehicle.corners["rear_left"]
+    levers = {"front": b.cg_to_rear_axle / vehicle.wheelbase}
+    levers["rear"] = 1.0 - levers["front"]
+    heights = {"front": front.roll_center_height, "rear": rear.roll_center_height}
+    springs = {"front": front.spring_stiffness, "rear": rear.spring_stiffness}
+    tyres = {"front": front.tire_stiffness, "rear": rear.tire_stiffness}
+    axis = levers["front"] * heights["front"] + levers["rear"] * heights["rear"]
+    h1 = b.cg_height - axis
+    force, weight = b.mass * acceleration, b.mass * GRAVITY
+    # unknowns [phi, phi_t front, phi_t rear]
+    ks = {axle: k * width**2 / 2 for axle, k in springs.items()}
+    kt = {axle: k * width**2 / 2 for axle, k in tyres.items()}
+    system = np.array(
+        [
+            [ks["front"] + ks["rear"] - weight * h1, -ks["front"], -ks["rear"]],
+            [-ks["front"], ks["front"] + kt["front"], 0.0],
+            [-ks["rear"], 0.0, ks["rear"] + kt["rear"]],
+        ]
+    )
+    shares = {axle: force * levers[axle] for axle in levers}
+    rhs = [force * h1, shares["front"] * heights["front"], shares["rear"] * heights["rear"]]
+    roll, *tyre_roll = np.linalg.solve(system, rhs)
+    transfer = {}
+    for axle, phi_t in zip(("front", "rear"), tyre_roll, strict=True):
+        transfer[axle] = {
+            "geometric": shares[axle] * heights[axle] / width,
+            "elastic": ks[axle] * (roll - phi_t) / width,
+            "total": kt[axle] * phi_t / width,
+        }
+    return roll, transfer
+
+
+@pytest.mark.parametrize("heights", [(0.10, 0.12), (-0.05, 0.25)])
+def test_full14_roll_gradient_and_load_transfer_split_are_the_textbooks(wu2020, heights):
+    """0.5 g steady lateral acceleration on every mass (d'Alembert; the wheels' lateral DOFs
+    are their contact patches, so their own inertia moves no load) of wu2020 with the given
+    front and rear roll-centre heights: the body's roll and each axle's geometric (jacking)
+    and elastic (spring) load transfer are those of the textbook roll-axis free bodies with
+    the tyres in series and the weight's overturning moment m g h1 phi
+    (:func:`_textbook_roll_under_lateral_acceleration`), which share nothing with the
+    model's swing-arm kinematics and need no lateral stiffness: the links' forces pass through
+    the roll centres. wu2020: 7.6 deg/g; 6.7 without the overturning moment, the front's
+    geometric part reversed with a roll centre below the ground."""
+    front, rear = heights
+    v = wu2020.replace(
+        corners={
+            c: dataclasses.replace(
+                spec, roll_center_height=front if c.startswith("front") else rear
+            )
+            for c, spec in wu2020.corners.items()
+        }
+    )
+    acceleration = 0.5 * GRAVITY
+    model = models.full14(v)
+    rigid_lateral = np.array(
+        [float(d == "lateral" or d.endswith("_wheel_lateral")) for d in model.dofs]
+    )
+    load = model.mass_matrix @ rigid_lateral * acceleration
+    q = dict(zip(model.dofs, np.linalg.solve(model.stiffness_matrix, load), strict=True))
+    roll, transfer = _textbook_roll_under_lateral_acceleration(v, acceleration)
+    # Both routes are exact linear algebra on the same numbers: round-off, 1e-9 relative.
+    assert -q["roll"] == pytest.approx(roll, rel=1e-9)  # a force to the left: left side down
+    for axle in ("front", "rear"):
+        left, right = f"{axle}_left", f"{axle}_right"
+        spring = {}
+        for c in (left, right):
+            x, y = v.corner_position(c)
+            travel = q["heave"] + y * q["roll"] - x * q["pitch"] - q[f"{c}_wheel"]
+            spring[c] = -v.corners[c].spring_stiffness * travel  # compression
+        tyre = {c: -v.corners[c].tire_stiffness * q[f"{c}_wheel"] for c in (left, right)}
+        elastic = (spring[left] - spring[right]) / 2
+        total = (tyre[left] - tyre[right]) / 2
+        expected = transfer[axle]
+        scale = abs(expected["total"])  # the geometric part is near 0 N for h_rc near 0
+        assert total == pytest.approx(expected["total"], rel=1e-9)
+        assert elastic == pytest.approx(expected["elastic"], rel=1e-9)
+        assert total - elastic == pytest.approx(expected["geometric"], abs=1e-9 * scale)
+
+
+@pytest.mark.parametrize(
+    ("heights", "tire"), [((0.10, 0.12), 2.0e5), ((-0.05, 0.25), 2.0e5), ((0.10, 0.12), 1e9)]
+)
+def test_full14_is_statically_unstable_exactly_beyond_the_roll_stiffness(wu2020, heights, tire):
+    """The body's weight overturns it when m g (h_cg - h_ra) exceeds the roll stiffness of the
+    springs in series with the tyres, sum over the axles of K_s K_t / (K_s + K_t), K = k T^2 / 2
+    (h_ra = (b h_f + a h_r) / L, the roll axis under the CG; Gillespie Ch. 8, Milliken
+    Ch. 18): a CG 0.1 % below that height leaves K positive definite, 0.1 % above makes it
+    indefinite, whatever the lateral links and tyres (a body rolling on the springs and tyres
+    with its roll centres kept still strains neither; their stiffness only sets how the body
+    shifts). The limit is at h_cg = 3.9 m for wu2020 (4.3 m on rigid tyres)."""
+    front, rear = heights
+    v = wu2020.replace(
+        corners={
+            c: dataclasses.replace(
+                spec,
+                roll_center_height=front if c.startswith("front") else rear,
+                tire_stiffness=tire,
+            )
+            for c, spec in wu2020.corners.items()
+        }
+    )
+    b, width = v.body, v.track_width
+    axis = (b.cg_to_rear_axle * front + b.cg_to_front_axle * rear) / v.wheelbase
+    stiffness = 0.0
+    for axle in ("front", "rear"):
+        spec = v.corners[f"{axle}_left"]
+        k_s, k_t = spec.spring_stiffness * width**2 / 2, spec.tire_stiffness * width**2 / 2
+        stiffness += k_s * k_t / (k_s + k_t)
+    limit = axis + stiffness / (b.mass * GRAVITY)
+    lowest = {}
+    for factor in (0.999, 1.0, 1.001):
+        tall = v.replace(body=dataclasses.replace(b, cg_height=limit * factor))
+        model = models.full14(tall)
+        lowest[factor] = scipy.linalg.eigvalsh(model.stiffness_matrix, model.mass_matrix)[0]
+    # 0.1 % of the overturning stiffness moves the lowest w^2 by about 2.5e-3 1/s^2; at the
+    # limit itself it is zero to round-off (about 1e-16 of the largest, 3e7 1/s^2 on 1e9 N/m
+    # tyres: 1e-9), so 1e-6 places the limit within 4e-7 of the formula's.
+    assert lowest[0.999] > 0 > lowest[1.001]
+    assert abs(lowest[1.0]) < 1e-6
+
+
 def test_full14_roll_couples_lateral_below_cg(wu2020):
     """With roll centres below the CG (erratum 4) body roll moves the lateral links."""
     model = models.full14(wu2020)
