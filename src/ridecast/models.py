@@ -588,10 +588,15 @@ def full_car(vehicle: Vehicle, seat: bool = False, lateral: bool = False) -> Lin
     static share of the body's weight (lever rule; (l_r h_front + l_f h_rear) / L for equal
     heights left and right; the seat's weight is left out, its height being no parameter);
     wu2020: -5.1 kN m/rad, 10 % of the springs' roll stiffness. Left out: the weight's moment
-    from the body's sideways shift against the contact patches through the links' compliance
-    (wu2020 under a 1 kN lateral force: 16 of 609 N m, 2.7 %). The driver moves vertically
-    only: as in the paper's Eq. 2, the seat's mass is not in the lateral mass or the yaw
-    inertia (80 kg on wu2020's 1182 kg body: 6 % of the lateral mass).
+    from the body's sideways shift over the road through the lateral compliance of the links
+    and of the tyres, and from the tyres' roll about the ground rather than the roll axis
+    (wu2020 under a 1 kN lateral force the CG moves 9.0 mm over the road, 5.1 mm of it by the
+    roll about the roll axis that the model counts, 59 N m; left out 1.3 mm through the links,
+    2.6 mm through the tyres and 0.1 mm by the tyres' roll: 15 + 30 + 1.5 = 46 N m, 8 % of
+    the 609 N m on the tyres). The wheels' lateral inertia acts at the contact patch, so it
+    moves no load (a wheel centre at height r would add m_u a_y r / T per axle). The driver
+    moves vertically only: as in the paper's Eq. 2, the seat's mass is not in the lateral
+    mass or the yaw inertia (80 kg on wu2020's 1182 kg body: 6 % of the lateral mass).
     """
     b = check_vehicle(vehicle).body
     if seat and vehicle.seat is None:
