@@ -55,3 +55,18 @@ def test_benchmarks_without_options_refuse_arguments(name, monkeypatch, capsys):
         bench.main()
     assert exit_info.value.code == 2
     assert "unrecognized arguments: --realizations 64" in capsys.readouterr().err
+
+
+def test_metrics_benchmark_checks_each_result_against_its_baseline():
+    # Not timed here: a small batch (4 records of 3 s, longer than Wk's 2.5 s lowest period)
+    # only to see that every timed pair is compared. It had printed no agreement, and a_w had
+    # no scipy baseline (only a loop of its own call).
+    rows = load("bench_metrics").compare(realisations=4, duration=3.0, repeats=1)
+    timed = [row for row in rows if row[2] is not None]
+    assert {label for *_, label in timed} >= {
+        "loop of the same call per realisation",
+        "scipy.signal.sosfilt on the batch",
+        "scipy.signal.welch on the batch",
+    }
+    # The same filter, start and sums in another order: rounding only (1e-16 relative seen).
+    assert all(difference < 1e-12 for _, _, _, difference, _ in timed), timed
