@@ -2,7 +2,9 @@
 
 Baseline, measured in the same run: the exact linear route (closed loop through
 ``ridecast.simulate.lsim_foh``) for skyhook without limits. Compared: the RK4 stepper on the
-same law (with f_max = 1e9 N, never reached), the semi-active on/off law (h = 0.25 ms), and
+same law (with f_max = 1e9 N, never reached; its largest difference to the linear route's
+channels, relative to each channel's peak, is printed), the semi-active on/off law
+(h = 0.25 ms; no other route runs it, so its column is only the cost of the law), and
 batching. Also prints, as the RK4 step halves, the on/off law's channels against a
 fine-step reference (h = dt/16) in two measures: the error of their RMS values, rms(run) /
 rms(ref) - 1, what a ride figure feels, and their relative RMS error, rms(run - ref) /
@@ -32,6 +34,16 @@ def _timed(function, repeat=1):
     return best, result
 
 
+def difference_to(run, exact) -> float:
+    """The largest |difference| of ``run``'s channels to ``exact``'s (two controlled runs of
+    the same channels), relative to each channel's peak in ``exact``."""
+    if run.channels != exact.channels:
+        raise ValueError("the two runs have different channels")
+    peak = np.abs(exact.values).max(axis=(1, 2))
+    difference = np.abs(run.values - exact.values).max(axis=(1, 2))
+    return float(np.max(difference / np.where(peak > 0, peak, 1.0)))
+
+
 def main() -> None:
     # No options: --help says what it measures, and unknown arguments are refused (they
     # had been ignored, the benchmark running at full size).
@@ -49,9 +61,11 @@ def main() -> None:
     saturated = Skyhook(c_sky=2500.0, actuator=Actuator(f_max=1e9))
     semi = OnOffSkyhook(c_min=300.0, c_max=4000.0)
 
-    print("route                                   realisations   time [s]   ratio to linear")
+    print("route                                   realisations   time [s]   time / linear's")
     for count in (1, 16):
-        base, _ = _timed(lambda c=count: run_controlled("full8", vehicle, inputs[c], linear_law), 2)
+        base, exact = _timed(
+            lambda c=count: run_controlled("full8", vehicle, inputs[c], linear_law), 2
+        )
         print(f"linear (lsim_foh), skyhook              {count:>5}        {base:8.3f}      1.00")
         for label, law in (
             ("RK4 stepper, skyhook f_max=1e9", saturated),
@@ -60,9 +74,13 @@ def main() -> None:
             elapsed, run = _timed(
                 lambda c=count, law=law: run_controlled("full8", vehicle, inputs[c], law)
             )
+            agreement = ""
+            if law is saturated:  # the same problem as the linear route
+                worst = difference_to(run, exact)
+                agreement = f"; differs from linear by {worst:.1e} of a channel's peak"
             print(
                 f"{label:<40}{count:>5}        {elapsed:8.3f}   {elapsed / base:7.2f}"
-                f"   (substeps {run.substeps})"
+                f"   (substeps {run.substeps}{agreement})"
             )
 
     reference = run_controlled("full8", vehicle, inputs[1], semi, substeps=16)

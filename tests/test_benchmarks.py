@@ -70,3 +70,28 @@ def test_metrics_benchmark_checks_each_result_against_its_baseline():
     }
     # The same filter, start and sums in another order: rounding only (1e-16 relative seen).
     assert all(difference < 1e-12 for _, _, _, difference, _ in timed), timed
+
+
+def test_control_benchmark_checks_the_stepper_against_the_linear_route():
+    # The benchmark times the RK4 stepper against the exact linear route on the same law
+    # and had not compared their results. 2 s of its road here, not timed.
+    from ridecast.control import Actuator, Skyhook, run_controlled
+    from ridecast.road import iso8608_profiles, wheel_inputs
+    from ridecast.vehicle import load_vehicle
+
+    bench = load("bench_control")
+    vehicle = load_vehicle("wu2020")
+    profile = iso8608_profiles(
+        "C", 40.0 + vehicle.wheelbase + 0.04, 0.02, seed=1, track_width=vehicle.track_width
+    )
+    inputs = wheel_inputs(profile, vehicle, 20.0, 2.0, 0.001)
+    exact = run_controlled("full8", vehicle, inputs, Skyhook(c_sky=2500.0))
+    law = Skyhook(c_sky=2500.0, actuator=Actuator(f_max=1e9))
+    rk4 = run_controlled("full8", vehicle, inputs, law)
+    # RK4 at h = 1 ms (|lambda| h <= 0.5) on a smooth law against the exact answer: 1.1e-6
+    # of a channel's peak seen; 1e-4 leaves room for another BLAS, and stays far below what
+    # another law gives (next).
+    assert bench.difference_to(rk4, exact) < 1e-4
+    # A different law gives a difference the check sees (passive damping left alone)
+    other = run_controlled("full8", vehicle, inputs, Skyhook(c_sky=1500.0))
+    assert bench.difference_to(other, exact) > 1e-2
