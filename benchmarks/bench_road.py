@@ -6,8 +6,9 @@ ridecast's harmonic generator (one chirp z-transform per track) against
    profile, checked on 1 km) summed one cosine at a time over the whole profile; its cost is
    linear in the number of harmonics, so it is timed on a subset and scaled;
 2. roadprofile (PyPI, if installed; not a ridecast dependency): ``RoadProfile.generate``, a
-   Python loop over points with L/(2 dx) harmonics each; its cost grows as L^2, so it is
-   timed on short roads and scaled to 10 km, two tracks.
+   Python loop over L/dx points with L/(2 dx) harmonics each: its cost is a L + b L^2 (the
+   loop's overhead per point, the harmonics' sum), so it is timed on two short roads, a and
+   b fitted to them and the cost extrapolated to 10 km, two tracks.
 
 3. Monte Carlo roads: 1000 short two-track roads with lateral tracks in one batched call
    against a loop of one-road calls, and their wheel inputs.
@@ -57,10 +58,9 @@ def naive_two_tracks(length, seed, harmonics=None):
     count = bins.size if harmonics is None else harmonics
     for k in range(count):
         angle = 2.0 * np.pi * bins[k] * x / period
-        left += amplitude[k] * np.cos(angle + first[k])
-        right += amplitude[k] * (
-            gamma[k] * np.cos(angle + first[k]) + mix[k] * np.cos(angle + other[k])
-        )
+        shared = np.cos(angle + first[k])  # once: both tracks hold it (it had been twice)
+        left += amplitude[k] * shared
+        right += amplitude[k] * (gamma[k] * shared + mix[k] * np.cos(angle + other[k]))
     return left, right, bins.size
 
 
@@ -101,12 +101,25 @@ def main() -> None:
         best_of(lambda length=length: generator.generate(length, DX), 1)[0] for length in lengths
     ]
     exponent = np.log(times[1] / times[0]) / np.log(lengths[1] / lengths[0])
-    scaled = 2 * times[1] * (LENGTH / lengths[1]) ** 2
+    scaled = 2 * extrapolate(lengths, times, LENGTH)
     print(
         f"roadprofile 1.0.4, 2 tracks:      {scaled:8.1f} s  (timed {lengths[0]:g} m: "
-        f"{times[0]:.2f} s, {lengths[1]:g} m: {times[1]:.2f} s, growth L^{exponent:.1f}; scaled "
-        f"as L^2)   ratio {scaled / fast:,.0f}x"
+        f"{times[0]:.2f} s, {lengths[1]:g} m: {times[1]:.2f} s, growth L^{exponent:.1f}; "
+        f"extrapolated as a L + b L^2)   ratio {scaled / fast:,.0f}x"
     )
+
+
+def extrapolate(lengths: tuple[float, float], times: list[float], length: float) -> float:
+    """Seconds at ``length`` of a cost a L + b L^2 (a, b >= 0) through the two timings
+    ``times`` at ``lengths``. (Scaling the longer timing as L^2 alone had counted the
+    per-point loop's overhead as growing with L^2: 28 % too long at 10 km from 200 and 400 m,
+    measured growth L^1.7.)"""
+    (l1, l2), (t1, t2) = lengths, times
+    b = max((t2 / l2 - t1 / l1) / (l2 - l1), 0.0)
+    a = max(t2 / l2 - b * l2, 0.0)  # through the longer timing
+    if a == 0.0:
+        b = t2 / l2**2
+    return a * length + b * length**2
 
 
 def monte_carlo(count: int = 1000, looped: int = 50) -> None:

@@ -95,3 +95,20 @@ def test_control_benchmark_checks_the_stepper_against_the_linear_route():
     # A different law gives a difference the check sees (passive damping left alone)
     other = run_controlled("full8", vehicle, inputs, Skyhook(c_sky=1500.0))
     assert bench.difference_to(other, exact) > 1e-2
+
+
+def test_road_benchmark_extrapolates_roadprofile_as_its_loop_costs():
+    # roadprofile loops over L/dx points, each a sum of L/(2 dx) cosines: a L + b L^2.
+    # Timings of exactly that cost give its value at 10 km (the benchmark had scaled the
+    # 400 m timing as L^2: a linear part of a = 1e-3 s/m would be counted 25 times too much).
+    bench = load("bench_road")
+
+    def cost(length):
+        return 1e-3 * length + 7e-6 * length**2
+
+    lengths = (200.0, 400.0)
+    estimate = bench.extrapolate(lengths, [cost(length) for length in lengths], 10_000.0)
+    assert estimate == pytest.approx(cost(10_000.0), rel=1e-12)  # rounding only
+    # A pure L^2 cost stays L^2; noise that makes the fit's linear part negative is held at 0
+    assert bench.extrapolate(lengths, [0.5, 2.0], 800.0) == pytest.approx(8.0, rel=1e-12)
+    assert bench.extrapolate(lengths, [0.5, 2.5], 800.0) == pytest.approx(10.0, rel=1e-12)
