@@ -10,11 +10,16 @@ Run: ``python benchmarks/bench_simulate.py [--realizations 1000] [--lsim-calls 5
    lsim is timed on a few realisations and extrapolated to all of them (printed as such);
    medians are compared with medians.
    Then 4 channels (heave, pitch, roll, seat; against lsim on the same 4-output system, each
-   result checked against lsim's). Two parts of a batched run are measured alone in the
-   same run, as the bounds they put on the ratio: its block products on the same threads
-   with no data moved in or out (the arithmetic), and allocating and writing its 2.4 GB
-   output array once with no arithmetic, on fresh memory and on memory the process used
-   before.
+   result checked against lsim's). A second baseline, what a user who knows numpy would
+   write for a batch: the same FOH recursion (``batched_recursion``: the discretisation
+   lsim uses, then one product per time step for all realisations at once, all channels),
+   timed whole (its input transpose and start states included) and checked against
+   ``simulate``. ``simulate`` runs on one thread per CPU, lsim and the recursion as numpy
+   runs them (one realisation per lsim call). Two parts of a batched run are measured alone
+   in the same run, as the bounds they put on the ratio: its block products on the same
+   threads with no data moved in or out (the arithmetic), and allocating and writing its
+   2.4 GB output array once with no arithmetic, on fresh memory and on memory the process
+   used before.
 2. Output RMS from the road PSD (``ridecast.frequency.output_rms``) against the Monte Carlo
    RMS of the same 1000 runs (after a 3 s start-up transient): time and agreement, with the
    Monte Carlo standard error.
@@ -28,6 +33,7 @@ import threading
 import time
 
 import numpy as np
+import scipy.linalg
 from scipy import signal
 
 from ridecast import models, road
@@ -99,6 +105,64 @@ def products_alone(
         for worker in workers:
             worker.join()
     return time.perf_counter() - t0
+
+
+def batched_recursion(
+    system: tuple[np.ndarray, ...], u: np.ndarray, x0: np.ndarray, dt: float
+) -> np.ndarray:
+    """The baseline a user who knows numpy writes for a batch: lsim's exact FOH
+    discretisation (one matrix exponential), then x[k+1] = Phi x[k] + (G1 - G2) u[k] +
+    G2 u[k+1] and y[k] = C x[k] + D u[k], one product per time step for all realisations.
+
+    system: (A, B, C, D); u: (R, m, n_t) inputs; x0: (n, R) start states; dt [s].
+    Returns y as (n_t, q, R)."""
+    A, B, C, D = system
+    n, m = B.shape
+    augmented = np.zeros((n + 2 * m, n + 2 * m))
+    augmented[:n, :n] = A * dt
+    augmented[:n, n : n + m] = B * dt
+    augmented[n : n + m, n + m :] = np.eye(m)
+    exponential = scipy.linalg.expm(augmented)
+    phi, g1, g2 = exponential[:n, :n], exponential[:n, n : n + m], exponential[:n, n + m :]
+    step = np.hstack([phi, g1 - g2, g2])  # [x; u_k; u_k+1] -> x_k+1
+    output = np.hstack([C, D])  # [x; u_k] -> y_k
+    inputs = np.ascontiguousarray(u.transpose(2, 1, 0))  # (n_t, m, R)
+    y = np.empty((inputs.shape[0], C.shape[0], u.shape[0]))
+    z = np.empty((n + 2 * m, u.shape[0]))
+    z[:n] = x0
+    for k in range(inputs.shape[0]):
+        z[n : n + m] = inputs[k]
+        np.matmul(output, z[: n + m], out=y[k])
+        if k + 1 < inputs.shape[0]:
+            z[n + m :] = inputs[k + 1]
+            z[:n] = step @ z
+    return y
+
+
+def time_recursion(
+    model, u_all: np.ndarray, values: np.ndarray, dt: float, runs: int
+) -> tuple[list[float], float]:
+    """Seconds of ``runs`` runs of :func:`batched_recursion` on ``model``'s state space,
+    all channels, timed whole (the start states and its input transpose are in its timing,
+    as simulate's are in simulate's; ``u_all`` (R, m, n_t), made for lsim, is not), and its
+    largest difference to ``values`` (R, channel, n_t), relative to each channel's peak."""
+    ss = model.state_space()
+    n_road = len(model.road_inputs)
+    ours = values.transpose(2, 1, 0)  # (n_t, channel, realisation), a view
+    times, worst = [], 0.0
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        start = np.stack([static_state(model, u[:n_road, 0]) for u in u_all], axis=1)
+        y = batched_recursion((ss.A, ss.B, ss.C, ss.D), u_all, start, dt)
+        times.append(time.perf_counter() - t0)
+        peak, difference = np.zeros(ours.shape[1:]), np.zeros(ours.shape[1:])
+        for k0 in range(0, ours.shape[0], 1000):  # a slice at a time: no 2.4 GB temporary
+            np.maximum(peak, np.abs(ours[k0 : k0 + 1000]).max(axis=0), out=peak)
+            change = np.abs(y[k0 : k0 + 1000] - ours[k0 : k0 + 1000]).max(axis=0)
+            np.maximum(difference, change, out=difference)
+        worst = max(worst, float(np.max(difference / peak)))
+        del y
+    return times, worst
 
 
 def main() -> None:
@@ -221,8 +285,20 @@ def main() -> None:
         f"all channels {worst['all']:.1e}, {len(subset)} channels {worst['few']:.1e}"
     )
 
+    times_recursion, worst_recursion = time_recursion(model, u_all, response.values, dt, args.runs)
+    recursion = float(np.median(times_recursion))
+    print(
+        "batched numpy recursion (lsim's discretisation, one product per step for all "
+        "realisations), all channels: "
+        + ", ".join(f"{t:.3f}" for t in times_recursion)
+        + f" s; largest difference to simulate {worst_recursion:.1e} of a channel's peak"
+    )
+
     batched, batched_few = float(np.median(times)), float(np.median(times_few))
-    print("\nSPEED-UP vs the lsim loop (target >= 200x), median against median:")
+    print(
+        f"\nSPEED-UP vs the lsim loop (target >= 200x), median against median (simulate on "
+        f"{threads} threads, lsim one realisation per call):"
+    )
     print(
         f"  all {len(model.channels)} channels: {batched:.3f} s vs {lsim_all:.1f} s: "
         f"{lsim_all / batched:.0f}x; the products alone would allow at most "
@@ -233,6 +309,11 @@ def main() -> None:
         f"  {len(subset)} channels ({', '.join(subset)}): {batched_few:.3f} s vs "
         f"{lsim_few:.1f} s: {lsim_few / batched_few:.0f}x; the products alone would allow at "
         f"most {lsim_few / arithmetic['few']:.0f}x"
+    )
+
+    print(
+        f"  vs the batched numpy recursion, all {len(model.channels)} channels: {batched:.3f} s "
+        f"vs {recursion:.3f} s: {recursion / batched:.1f}x"
     )
 
     # Frequency-domain RMS vs Monte Carlo.

@@ -6,6 +6,7 @@ import importlib.util
 import pathlib
 import sys
 
+import numpy as np
 import pytest
 
 BENCHMARKS = pathlib.Path(__file__).parents[1] / "benchmarks"
@@ -112,3 +113,25 @@ def test_road_benchmark_extrapolates_roadprofile_as_its_loop_costs():
     # A pure L^2 cost stays L^2; noise that makes the fit's linear part negative is held at 0
     assert bench.extrapolate(lengths, [0.5, 2.0], 800.0) == pytest.approx(8.0, rel=1e-12)
     assert bench.extrapolate(lengths, [0.5, 2.5], 800.0) == pytest.approx(10.0, rel=1e-12)
+
+
+def test_simulate_benchmark_recursion_baseline_is_lsim():
+    # The batched baseline must solve lsim's problem: a random stable system (5 states, 2
+    # inputs, 3 outputs, 4 realisations of 200 steps) against scipy.signal.lsim per
+    # realisation, from the same start state.
+    from scipy import signal
+
+    bench = load("bench_simulate")
+    rng = np.random.default_rng(5)
+    a = rng.normal(size=(5, 5))
+    a -= (np.max(np.linalg.eigvals(a).real) + 1.0) * np.eye(5)  # eigenvalues <= -1 1/s
+    b, c, d = rng.normal(size=(5, 2)), rng.normal(size=(3, 5)), rng.normal(size=(3, 2))
+    dt, u = 0.01, rng.normal(size=(4, 2, 200))
+    x0 = rng.normal(size=(5, 4))
+    y = bench.batched_recursion((a, b, c, d), u, x0, dt)
+    time = np.arange(200) * dt
+    for r in range(4):
+        _, expected, _ = signal.lsim((a, b, c, d), u[r].T, time, x0[:, r])
+        # The same matrix exponential and recursion, summed in another order: rounding only
+        # (1e-15 of the peak seen).
+        np.testing.assert_allclose(y[:, :, r], expected, rtol=0, atol=1e-12 * abs(expected).max())
