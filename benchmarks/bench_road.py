@@ -122,6 +122,17 @@ def extrapolate(lengths: tuple[float, float], times: list[float], length: float)
     return a * length + b * length**2
 
 
+def same_roads(batch, singles) -> bool:
+    """Whether the first realisations of ``batch`` are ``singles``, all four tracks (left,
+    right and their lateral tracks; the left track alone had been compared)."""
+    tracks = ("left", "right", "left_lateral", "right_lateral")
+    return all(
+        np.array_equal(getattr(batch, track)[r], getattr(single, track))
+        for r, single in enumerate(singles)
+        for track in tracks
+    )
+
+
 def monte_carlo(count: int = 1000, looped: int = 50) -> None:
     """Monte Carlo roads: ``count`` short two-track roads with lateral tracks (the 10 s at
     20 m/s of bench_simulate, 2 cm spacing) in one batched call against a loop of one-road
@@ -135,7 +146,7 @@ def monte_carlo(count: int = 1000, looped: int = 50) -> None:
     start = time.perf_counter()
     singles = [iso8608_profile("C", length, dx, seed=rng, **options) for _ in range(looped)]
     loop = (time.perf_counter() - start) * count / looped
-    same = all(np.array_equal(batch.left[r], singles[r].left) for r in range(looped))
+    same = same_roads(batch, singles)
     print(
         f"\n{count} roads of {length:g} m at {dx:g} m, two tracks + lateral: one batched call "
         f"{batched:.2f} s; a loop of one-road calls {loop:.1f} s (timed {looped}, scaled) "

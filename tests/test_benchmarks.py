@@ -135,3 +135,23 @@ def test_simulate_benchmark_recursion_baseline_is_lsim():
         # The same matrix exponential and recursion, summed in another order: rounding only
         # (1e-15 of the peak seen).
         np.testing.assert_allclose(y[:, :, r], expected, rtol=0, atol=1e-12 * abs(expected).max())
+
+
+def test_road_benchmark_compares_all_four_tracks_of_its_roads():
+    # Its "same roads" had compared the left track only: a batch whose right or lateral
+    # tracks differ from the one-road calls passed.
+    import dataclasses
+
+    from ridecast.road import iso8608_profile, iso8608_profiles
+
+    bench = load("bench_road")
+    options = dict(track_width=1.6, lateral_class="A")
+    batch = iso8608_profiles("C", 20.0, 0.02, realizations=3, seed=3, **options)
+    rng = np.random.default_rng(3)
+    singles = [iso8608_profile("C", 20.0, 0.02, seed=rng, **options) for _ in range(2)]
+    assert bench.same_roads(batch, singles)
+    for track in ("right", "left_lateral", "right_lateral"):
+        changed = getattr(singles[1], track).copy()
+        changed[5] += 1e-9  # one sample, a nanometre
+        other = dataclasses.replace(singles[1], **{track: changed})
+        assert not bench.same_roads(batch, [singles[0], other]), track
