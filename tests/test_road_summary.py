@@ -329,3 +329,21 @@ def test_mismatched_tracks_and_estimates_are_input_errors():
         track_coherence(np.zeros(100), np.zeros(90), 0.1)
     with pytest.raises(InputError, match=r"^spatial_frequency has shape \(4,\) and psd \(3,\)"):
         fit_iso8608([0.1, 0.2, 0.3, 0.4], [1.0, 1.0, 1.0])
+
+
+def test_a_flat_track_has_no_coherence_to_report(tmp_path, capsys):
+    # 0/0 had been reported as a squared coherence of 0.000 at every frequency.
+    from ridecast.cli import main
+
+    distance = np.arange(4001) * 0.05
+    flat = RoadProfile(distance, np.zeros(distance.size), np.zeros(distance.size))
+    summary = road_summary(flat)
+    assert summary["flat_track"] and summary["coherence"] == []
+    rough = iso8608_profile("C", 200.0, 0.05, seed=1)
+    assert not road_summary(rough)["flat_track"] and road_summary(rough)["coherence"]
+    one_flat = RoadProfile(rough.distance, rough.left, np.zeros(rough.n_points))
+    assert road_summary(one_flat)["coherence"] == []  # 0/0 too: no coherence with nothing
+    path = tmp_path / "flat.csv"
+    flat.to_csv(path)
+    assert main(["road", "--input", str(path)]) == 0
+    assert "left/right coherence: undefined (a flat track: 0/0)" in capsys.readouterr().out

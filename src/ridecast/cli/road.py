@@ -268,6 +268,8 @@ def _text(summary: dict) -> str:
             f"left/right squared coherence, Welch over {summary['coherence_segments']} "
             "segments" + (f" (model: {model})" if model else "") + ":"
         )
+    if summary.get("flat_track"):
+        lines.append("left/right coherence: undefined (a flat track: 0/0)")
     for row in summary["coherence"]:
         model = row.get("model_squared_coherence")
         model_text = "" if model is None else f", model {model:.3f}"

@@ -525,6 +525,8 @@ def _coherence_rows(
 ) -> dict[str, Any]:
     if correlation not in CORRELATIONS:
         raise InputError(f"correlation = {correlation!r}: must be one of {', '.join(CORRELATIONS)}")
+    from scipy import signal
+
     n_points = profile.n_points
     tracks = np.asarray(profile.left).size // n_points  # a batch averages every realisation
 
@@ -546,7 +548,13 @@ def _coherence_rows(
     lowest, highest = 2.0 * coherence_frequency[1], coherence_frequency[-1]
     if band is not None:  # no content outside a generated band: nothing to estimate there
         lowest, highest = max(lowest, band[0]), min(highest, band[1])
-    for n in coherence_at if segments(nperseg) >= COHERENCE_SEGMENTS else ():
+    # A flat track (no variance about its line) has no coherence with the other: 0/0, which
+    # had been reported as 0.000 at every frequency.
+    flat = any(
+        float(np.var(signal.detrend(np.asarray(track, dtype=float), axis=-1))) < FLAT_VARIANCE
+        for track in (profile.left, profile.right)
+    )
+    for n in coherence_at if segments(nperseg) >= COHERENCE_SEGMENTS and not flat else ():
         if not lowest <= n <= highest:
             continue
         estimate = float(np.interp(n, coherence_frequency, squared))
@@ -567,4 +575,5 @@ def _coherence_rows(
         "coherence_model": model_name if width is not None else None,
         "coherence_segments": segments(nperseg),
         "coherence": rows,
+        "flat_track": flat,
     }
