@@ -45,6 +45,8 @@ def _save(fig: Any, path: Path) -> None:
 
 
 def figure_road(study: Any, path: Path) -> None:
+    """The case study's Fig. 3 counterpart: each wheel's vertical and lateral road input
+    [mm] against time [s], written to ``path``."""
     plt = _pyplot()
     inputs = study.inputs
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
@@ -74,6 +76,9 @@ def _span(time: np.ndarray) -> str:
 
 
 def figure_corners(study: Any, path: Path, configuration: str = "active") -> None:
+    """Each corner's sprung acceleration [m/s^2] before decoupling (the full car's body
+    above the wheel) and after (the independent quarter car of the virtual rig), over 2 s
+    mid-run, for ``configuration`` ("passive" or "active"): the paper's Fig. 4 question."""
     plt = _pyplot()
     window = _middle_window(study.inputs.time)
     time = study.inputs.time[window]
@@ -144,6 +149,8 @@ def _time_and_psd(
 
 
 def figure_heave_seat(study: Any, path: Path) -> None:
+    """Body heave and (with a seat) driver acceleration [m/s^2], passive and active: time
+    history and Welch PSD [(m/s^2)^2/Hz] with Table 3's segments (the paper's Fig. 5)."""
     channels = [("heave_acc", "heave acc.", "m/s²")]
     if "seat_acc" in study.full["passive"]:
         channels.append(("seat_acc", "seat acc.", "m/s²"))
@@ -152,11 +159,15 @@ def figure_heave_seat(study: Any, path: Path) -> None:
 
 
 def figure_pitch_roll(study: Any, path: Path) -> None:
+    """Body pitch and roll acceleration [rad/s^2], passive and active: time history and
+    Welch PSD [(rad/s^2)^2/Hz] (the paper's Fig. 6, in accelerations)."""
     channels = [("pitch_acc", "pitch acc.", "rad/s²"), ("roll_acc", "roll acc.", "rad/s²")]
     _time_and_psd(study, path, channels, "Pitch and roll of the body")
 
 
 def figure_lateral_yaw(study: Any, path: Path) -> None:
+    """Lateral [m/s^2] and yaw [rad/s^2] acceleration of the 14-DOF car under the lateral
+    road input, passive and active: time history and Welch PSD."""
     channels = [("lateral_acc", "lateral acc.", "m/s²"), ("yaw_acc", "yaw acc.", "rad/s²")]
     _time_and_psd(
         study, path, channels, "Lateral and yaw motion (14-DOF car, lateral input)", "full14"
