@@ -333,11 +333,38 @@ def output_psd(
     dict
         channel -> PSD, shape (n_f,). [unit^2/Hz]
     """
+    _check_stable(check_model(model))
+    return _road_psd(
+        model,
+        road,
+        speed,
+        frequency_hz,
+        track_width,
+        correlation,
+        waviness,
+        band,
+        lateral,
+        channels,
+    )
+
+
+def _road_psd(
+    model: Any,
+    road: str | float,
+    speed: float,
+    frequency_hz: ArrayLike,
+    track_width: float | None,
+    correlation: str,
+    waviness: float,
+    band: tuple[float, float] | None,
+    lateral: str | float | None,
+    channels: Sequence[str] | None,
+) -> dict[str, NDArray[np.float64]]:
+    """:func:`output_psd` of a model whose stability its caller has checked."""
     f = _frequencies(frequency_hz)
     v = _check_speed(speed)
     vehicle = check_model(model).vehicle
     require_road_inputs(model)
-    _check_stable(model)
     width = _check_length(
         "track_width", vehicle.track_width if track_width is None else track_width
     )
@@ -365,13 +392,14 @@ def output_psd(
     return {name: total[:, i] for i, name in enumerate(names)}
 
 
-def _check_stable(model: Any) -> None:
+def _check_stable(model: Any, found: Sequence[Any] | None = None) -> None:
     """An InputError if a root of ``model`` diverges: its response to a random road grows
     without bound, and has no PSD or RMS (the FRF of an unstable system is no steady
-    state; a statically unstable full14 had given finite RMS values)."""
+    state; a statically unstable full14 had given finite RMS values). ``found``: its
+    :func:`ridecast.modal.modes`, if the caller has them."""
     from ridecast.modal import modes
 
-    for mode in modes(model):
+    for mode in modes(model) if found is None else found:
         if mode.damping_ratio is not None and mode.damping_ratio < 0:
             raise InputError(
                 f"model {model.name!r} is unstable (a root at {mode.natural_frequency_hz:.4g} "
@@ -389,10 +417,11 @@ def _check_resonances(model: Any, f: NDArray[np.float64], points_per_decade: int
     from ridecast.errors import RidecastWarning, user_stacklevel
     from ridecast.modal import modes
 
-    _check_stable(model)  # first: a diverging root is no resonance to resolve
+    found = modes(model)
+    _check_stable(model, found)  # first: a diverging root is no resonance to resolve
     step = math.log(f[1] / f[0])
     narrow = []
-    for mode in modes(model):
+    for mode in found:
         frequency = mode.damped_frequency_hz
         if mode.damping_ratio is None or not f[0] <= frequency <= f[-1]:
             continue  # free, overdamped (0 Hz) or outside the road band
@@ -478,18 +507,9 @@ def output_rms(
         channel -> RMS. [unit]
     """
     f = frequency_grid(speed, band, points_per_decade)
-    _check_resonances(check_model(model), f, points_per_decade)
-    psd = output_psd(
-        model,
-        road,
-        speed,
-        f,
-        track_width,
-        correlation,
-        waviness,
-        band=band,
-        lateral=lateral,
-        channels=channels,
+    _check_resonances(check_model(model), f, points_per_decade)  # stability included
+    psd = _road_psd(
+        model, road, speed, f, track_width, correlation, waviness, band, lateral, channels
     )
     log_f = np.log(f)
     return {
