@@ -991,7 +991,8 @@ def test_consistency_warnings_on_the_unit_of_the_road(paper_car_case):
     assert not [w for w in fc.consistency_warnings(noisy, vehicle) if "follow the road" in w]
     time = records.time
     sine = 0.005 * np.sin(2 * np.pi * 8.0 * time)
-    assert fc._road_check(time, sine, records.corners["front_left"].unsprung_acc) is None
+    wheel = fc._second_integral(time, records.corners["front_left"].unsprung_acc)
+    assert fc._road_check(time, sine, wheel) is None
 
 
 def test_an_assembly_that_cannot_fit_says_what_the_records_checks_found(paper_car_case):

@@ -337,8 +337,16 @@ def _band_pass(time: NDArray, band: tuple[float, float]) -> tuple[NDArray | None
     return signal.butter(2, (band[0], high), "bandpass", fs=fs, output="sos"), high
 
 
+def _second_integral(time: NDArray, acceleration: NDArray) -> NDArray:
+    """The second integral [m] of an acceleration [m/s^2] sampled at ``time``, of its cubic
+    spline (from 0 and 0 at the first sample): what the record checks compare."""
+    from scipy.interpolate import CubicSpline
+
+    return CubicSpline(time, acceleration).antiderivative(2)(time)
+
+
 def _kinematic_check(
-    time: NDArray, travel: NDArray, sprung_acc: NDArray, unsprung_acc: NDArray
+    time: NDArray, travel: NDArray, sprung: NDArray, unsprung: NDArray
 ) -> tuple[float, float, float, float] | None:
     """RMS of s over RMS of the second integral of z_s'' - z_u'', their correlation, and the
     scales a, b of the least-squares fit s = a I(z_s'') - b I(z_u'') (I the second
@@ -353,15 +361,13 @@ def _kinematic_check(
     (else 1 and 1) only where they fit the travel much better than 1 and 1 do, leaving at
     most :data:`G_SLIP_RESIDUAL` of that fit's residual: a g slip leaves 0-0.08 of it
     (0.51 at most with 20 % noise), while the chattering samples of a sliding on/off damper
-    (:func:`ridecast.control.ideal_on_off`), whose scale is not determined, leave 0.29-0.96."""
+    (:func:`ridecast.control.ideal_on_off`), whose scale is not determined, leave 0.29-0.96.
+    ``sprung``, ``unsprung``: the second integrals I(z_s''), I(z_u'') (:func:`_second_integral`)."""
     from scipy import signal
-    from scipy.interpolate import CubicSpline
 
     sections, high = _band_pass(time, KINEMATIC_CHECK_BAND)
     if sections is None or high <= 2.0 * KINEMATIC_CHECK_BAND[0] or time.size < 100:
         return None
-    sprung = CubicSpline(time, sprung_acc).antiderivative(2)(time)
-    unsprung = CubicSpline(time, unsprung_acc).antiderivative(2)(time)
     measured = signal.sosfiltfilt(sections, travel)
     sprung, unsprung = signal.sosfiltfilt(sections, np.vstack([sprung, unsprung]), axis=1)
     integrated = sprung - unsprung
@@ -383,13 +389,13 @@ def _kinematic_check(
     return rms_measured / rms_integrated, correlation, a, b
 
 
-def _road_check(time: NDArray, road: NDArray, unsprung_acc: NDArray) -> float | None:
-    """RMS of the second integral of z_u'' (of its cubic spline) over RMS of the road, both
-    band-passed to :data:`ROAD_CHECK_BAND`, where a tyre on the road makes them about equal;
+def _road_check(time: NDArray, road: NDArray, wheel: NDArray) -> float | None:
+    """RMS of ``wheel``, the second integral of z_u'' (:func:`_second_integral`), over RMS
+    of the road, both band-passed to :data:`ROAD_CHECK_BAND`, where a tyre on the road makes
+    them about equal;
     None when the record cannot tell (band out of reach, or less than
     :data:`ROAD_CHECK_SHARE` of the road's variance above the band's lower edge in it)."""
     from scipy import signal
-    from scipy.interpolate import CubicSpline
 
     sections, _ = _band_pass(time, ROAD_CHECK_BAND)
     if sections is None or time.size < 100:
@@ -400,7 +406,7 @@ def _road_check(time: NDArray, road: NDArray, unsprung_acc: NDArray) -> float | 
     total = float(np.mean(signal.sosfiltfilt(above, road) ** 2))
     if total == 0.0 or float(np.mean(in_band**2)) < ROAD_CHECK_SHARE * total:
         return None
-    wheel = signal.sosfiltfilt(sections, CubicSpline(time, unsprung_acc).antiderivative(2)(time))
+    wheel = signal.sosfiltfilt(sections, wheel)
     return float(np.sqrt(np.mean(wheel**2) / np.mean(in_band**2)))
 
 
@@ -534,11 +540,12 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
                     "mean acceleration near zero: remove the offset (the paper, naive and "
                     "forces methods take it as body motion)"
                 )
-        check = (  # its band starts at 1 Hz: not in a record too short (said above)
-            _kinematic_check(records.time, record.travel, record.sprung_acc, record.unsprung_acc)
-            if length >= MIN_RECORD_DURATION
-            else None
-        )
+        check = wheel = None  # their bands start at 1 Hz: not in a record too short (said above)
+        if length >= MIN_RECORD_DURATION:
+            sprung = _second_integral(records.time, record.sprung_acc)
+            unsprung = _second_integral(records.time, record.unsprung_acc)  # once, for both
+            check = _kinematic_check(records.time, record.travel, sprung, unsprung)
+            wheel = _road_check(records.time, record.road, unsprung)
         ratio, correlation, *scales = check if check is not None else (1.0, 1.0, 1.0, 1.0)
         off = {
             name: value
@@ -569,11 +576,6 @@ def consistency_warnings(records: RigRecords, vehicle: Vehicle) -> list[str]:
                 + f": is the unit of {' and '.join(off)} right? (an acceleration in g read as "
                 f'm/s^2 gives 9.81: declare it "g" under [corners.{corner}.units])'
             )
-        wheel = (
-            _road_check(records.time, record.road, record.unsprung_acc)
-            if length >= MIN_RECORD_DURATION
-            else None
-        )
         if wheel is not None and not 1 / ROAD_CHECK_RATIO <= wheel <= ROAD_CHECK_RATIO:
             warnings.append(
                 f"{corner}: the wheel does not follow the road: the second integral of "
