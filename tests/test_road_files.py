@@ -121,17 +121,22 @@ def test_batch_cannot_be_one_file(tmp_path):
         batch.to_csv(tmp_path / "x.csv")
 
 
+def _write_rows(path, header: str, road, row: str) -> None:
+    """A road file as other software writes it: ``header``, then ``row`` (a format of
+    distance, left, right) for each sample of ``road``."""
+    rows = [
+        row.format(*sample) for sample in zip(road.distance, road.left, road.right, strict=True)
+    ]
+    path.write_text(header + "\n" + "\n".join(rows) + "\n")
+
+
 def test_files_as_spreadsheets_and_loggers_write_them(tmp_path):
     # Distances rounded to 1 mm on steps of 1/15 m (0.75 % of a step off the grid), a
     # quoted header and a trailing comma were all refused ("not uniformly spaced; resample
     # it", with no command to resample; "unknown column '"distance"'").
     road = iso8608_profile("C", 20.0, 1.0 / 15.0, seed=3)
-    rows = [
-        f"{x:.3f},{a:.17g},{b:.17g},"
-        for x, a, b in zip(road.distance, road.left, road.right, strict=True)
-    ]
     path = tmp_path / "logger.csv"
-    path.write_text('"distance","left","right",\n' + "\n".join(rows) + "\n")
+    _write_rows(path, '"distance","left","right",', road, "{:.3f},{:.17g},{:.17g},")
     back = RoadProfile.from_csv(path)
     np.testing.assert_array_equal(back.left, road.left)
     assert back.spacing == pytest.approx(1.0 / 15.0, rel=1e-4)  # the grid from first to last
@@ -148,12 +153,8 @@ def test_distances_rounded_to_mm_on_inch_steps_are_uniform(tmp_path, step):
     # 2 % (1.6 %) of a step: the 1 % tolerance refused them, and "ridecast road --input"
     # said "not uniformly spaced; resample it" of a profilometer's plain file.
     road = iso8608_profile("C", 2000 * step, step, seed=3)
-    rows = [
-        f"{x:.3f},{a:.6f},{b:.6f}"
-        for x, a, b in zip(road.distance, road.left, road.right, strict=True)
-    ]
     path = tmp_path / "inch.csv"
-    path.write_text("distance,left,right\n" + "\n".join(rows) + "\n")
+    _write_rows(path, "distance,left,right", road, "{:.3f},{:.6f},{:.6f}")
     back = RoadProfile.from_csv(path)
     assert back.spacing == pytest.approx(step, rel=1e-9)
     # Still not uniform: a missing sample, and a jitter larger than the rounding.
