@@ -1023,7 +1023,7 @@ def ride_summary(
     fs: float,
     *,
     static_tire_loads: Mapping[str, float] | None = None,
-    seat_channel: str = "seat_acc",
+    seat_channel: str | None = None,
     seat_weighting: str = "Wk",
 ) -> dict[str, Any]:
     """Summary of a simulated ride, ready for JSON.
@@ -1039,9 +1039,10 @@ def ride_summary(
     static_tire_loads : mapping, optional
         Static tyre load [N] per corner, keyed by the channel name (``"front_left_tire_force"``)
         or the corner name (``"front_left"``). Enables the dynamic load coefficients.
-    seat_channel : str
-        Channel with the vertical seat acceleration [m/s^2] (default ``"seat_acc"``; without
-        it the comfort is None, but another name that is not a channel is an InputError).
+    seat_channel : str, optional
+        Channel with the vertical seat acceleration [m/s^2]. Default ``"seat_acc"`` when it
+        is there (a car without a seat: the comfort is None); a name given must be a channel
+        (else an InputError).
     seat_weighting : str
         Weighting for the seat channel (default Wk, ISO 2631-1 vertical comfort).
 
@@ -1092,7 +1093,9 @@ def ride_summary(
             f"channels: {one} has shape {first} but {other} {second}: the channels must be "
             "those of one response (one time step and duration, the same realisations)"
         )
-    if seat_channel != "seat_acc" and seat_channel not in data:  # named, so meant to be there
+    if seat_channel is None:  # the model's seat channel, if it has a seat
+        seat_channel = "seat_acc"
+    elif seat_channel not in data:  # named, so meant to be there
         raise InputError(
             f"seat_channel = {seat_channel!r}: not among the channels ({', '.join(data)})"
         )
